@@ -93,10 +93,12 @@ TEST_CASE("walls: short steady shear of frictional disks", "[system][dem]") {
   CHECK_THAT(summary(out, "mu_wall").value.mean, Catch::Matchers::WithinAbs(summary(out, "mu").value.mean, 0.05));
   // V = I H at the start of each step; H moves by V_y dt within the step, hence 1e-5
   CHECK_THAT(summary(out, "I_wall").value.mean, Catch::Matchers::WithinRel(1e-2, 1e-5));
-  // bulk shear rate: positive, and not above V/H (slip at rough walls only lowers it)
+  // bulk shear rate of the middle of the gap: of the order of V/H. Over seeds 3–10 of this
+  // scene it ranged 0.65–1.4·10⁻² (the shear band of 150 disks wanders in so short a run, and
+  // layers at the walls can move with them); a factor 3 off V/H would be a broken profile
   const double Ib = summary(out, "I_bulk").value.mean;
-  CHECK(Ib > 0.3e-2);  // measured 0.8e-2 at N = 150–250; a factor 3 below V/H would be a broken profile
-  CHECK(Ib < 1.2e-2);  // fit error ≈ 0.1e-2
+  CHECK(Ib > 0.3e-2);
+  CHECK(Ib < 3e-2);
   CHECK(summary(out, "I").value.mean == Ib);
   // steady: the gap does not drift between the two strain halves (dilatancy done in the transient)
   const auto& H = summary(out, "H").value;

@@ -32,22 +32,19 @@ struct LinearSpringDashpot {
   double dt = 0;    // [D̄ sqrt(ρ/p)]
 
   ContactForce operator()(const PairState& s, double& xi) const noexcept {
+    // Selects instead of branches, so a loop over pairs can be vectorised (integrate/).
     ContactForce f;
-    f.f_n = k_n * s.h;
-    if constexpr (Damped) f.f_n -= s.dashpot_weight * s.eta_n * s.u_n;
-    if (f.f_n < 0) f.f_n = 0;
+    double fn = k_n * s.h;
+    if constexpr (Damped) fn -= s.dashpot_weight * s.eta_n * s.u_n;
+    f.f_n = fn < 0 ? 0.0 : fn;
     if constexpr (Frictional) {
       const double xi_trial = xi + s.g_t * (s.in_contact * dt);
       const double ft = -k_t * xi_trial;
       const double cap = mu_p * f.f_n;
+      const double ft_cap = std::copysign(cap, ft);
       f.sliding = std::abs(ft) > cap;
-      if (f.sliding) {
-        f.f_t = std::copysign(cap, ft);
-        xi = -f.f_t / k_t;
-      } else {
-        f.f_t = ft;
-        xi = xi_trial;
-      }
+      f.f_t = f.sliding ? ft_cap : ft;
+      xi = f.sliding ? -ft_cap / k_t : xi_trial;
     } else {
       (void)xi;
       f.sliding = true;  // frictionless: |f_T| = 0 = μ_p f_N, every contact slips freely

@@ -449,107 +449,197 @@ class Simulation {
     }
   }
 
+  // What the pair arithmetic reads, as raw pointers taken once per evaluation.
+  struct PairInputs {
+    const double* __restrict x;
+    const double* __restrict y;
+    const double* __restrict vx;
+    const double* __restrict vy;
+    const double* __restrict om;
+    const double* __restrict rad;
+    const double* __restrict vpx;
+    const double* __restrict vpy;
+    const signed char* __restrict img;
+    const double* __restrict eta;
+    double* __restrict xi;  // tangential springs (frictional laws), updated in place
+    double L_x, inv_L_x, L_y, off, shear_v, dt, hdt;
+  };
+
+  PairInputs pair_inputs() {
+    RunState& s = s_;
+    PairInputs in{s.x.data(), s.y.data(), s.vx.data(), s.vy.data(), s.omega.data(), s.radius.data(),
+                  vpx_.data(), vpy_.data(), s.pairs.image.data(), s.pairs.eta_n.data(),
+                  frictional ? s.pairs.xi.data() : nullptr,
+                  s.L_x, 1.0 / s.L_x, 0, 0, 0, law_.dt, 0.5 * law_.dt};
+    if constexpr (DriveT::periodic_y) {
+      in.L_y = s.L_y;
+      in.off = s.le_offset;
+      in.shear_v = s.gammadot * s.L_y;
+    }
+    return in;
+  }
+
+  // One listed pair's arithmetic, written once for the vectorised loop and the sampling loop.
+  // Branch-free: a pair that does not touch gets touching = false, zero force and a released
+  // spring; every quantity of a touching pair is computed by exactly the operations of the
+  // scalar form (the selects only discard lanes), so the result does not depend on the SIMD
+  // width.
+  struct PairResult {
+    bool touching, sliding;
+    double dx, dy, nx, ny, gx, gy, Fx, Fy, f_n, f_t, g_t, u_n;
+  };
+
+  // Vector = false: a pair that does not touch returns at once (the scalar loop).
+  template <bool Vector>
+  [[gnu::always_inline]] PairResult pair_force(const PairInputs& in, std::size_t k, int i, int j,
+                                               bool need_un) const {
+    PairResult p{};
+    double sg = 0;
+    if constexpr (DriveT::periodic_y) sg = in.img[k];
+    double dx = in.x[i] - in.x[j] - sg * in.off;
+    dx -= in.L_x * round_to_integer(dx * in.inv_L_x);
+    const double dy = in.y[i] - in.y[j] - sg * in.L_y;
+    const double r2 = dx * dx + dy * dy;
+    const double R = in.rad[i] + in.rad[j];
+    p.touching = r2 < R * R;
+    if constexpr (!Vector) {
+      if (!p.touching) {
+        if constexpr (frictional) in.xi[k] = 0;  // contact lost: the spring is released
+        return p;
+      }
+    }
+    const double r = std::sqrt(p.touching ? r2 : R * R);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;
+    PairState ps;
+    ps.h = R - r;
+    if (damped || need_un) ps.u_n = (in.vpx[i] - in.vpx[j] - sg * in.shear_v) * nx + (in.vpy[i] - in.vpy[j]) * ny;
+    if constexpr (damped) ps.eta_n = in.eta[k];
+    const double gx = in.vx[i] - in.vx[j] - sg * in.shear_v, gy = in.vy[i] - in.vy[j];
+    if constexpr (frictional || damped) {
+      // branch vector at t: r(t+dt) − dt·v(t+dt/2), exactly what the drift produced
+      const double px = dx - in.dt * gx, py = dy - in.dt * gy;
+      const double rp2 = px * px + py * py;
+      const bool onset = rp2 >= R * R;  // the surfaces touched during this step
+      const double rp = std::sqrt(rp2);
+      const double theta = (rp - R) / (rp - r);  // discarded (possibly inf) unless onset
+      ps.in_contact = onset ? 1.0 - theta : 1.0;
+      ps.dashpot_weight = onset ? 1.5 - theta : 1.0;
+    }
+    if constexpr (frictional) {
+      const double mx = dx - in.hdt * gx, my = dy - in.hdt * gy;  // branch vector at t + dt/2
+      const double inv_m = 1.0 / std::sqrt(mx * mx + my * my);
+      ps.g_t = (-gx * my + gy * mx) * inv_m - (in.om[i] * in.rad[i] + in.om[j] * in.rad[j]);
+    }
+    double xi_k = 0;
+    if constexpr (frictional) xi_k = in.xi[k];
+    const ContactForce cf = law_(ps, xi_k);
+    if constexpr (frictional) in.xi[k] = p.touching ? xi_k : 0.0;  // contact lost: the spring is released
+    p.sliding = cf.sliding;
+    p.f_n = cf.f_n;
+    p.f_t = cf.f_t;
+    p.g_t = ps.g_t;
+    p.u_n = ps.u_n;
+    p.Fx = p.touching ? cf.f_n * nx - cf.f_t * ny : 0.0;
+    p.Fy = p.touching ? cf.f_n * ny + cf.f_t * nx : 0.0;
+    p.dx = dx;
+    p.dy = dy;
+    p.nx = nx;
+    p.ny = ny;
+    p.gx = gx;
+    p.gy = gy;
+    return p;
+  }
+
   // The force loop over pairs [k0, k1), accumulating into fx, fy, tq (serial: the state's
   // arrays; threaded: one buffer per thread).
+  // Plain steps on targets with vector gathers (AVX2, AVX-512: GOUGE_NATIVE builds on such
+  // CPUs): blocks of pairs, the arithmetic vectorised over a block (gathers of the disk data,
+  // branch-free), the per-pair forces then added to the disks in pair order by a scalar loop —
+  // the same sums in the same order as the scalar loop, so the trajectory is bit-identical
+  // (docs/performance.md). Otherwise, and on sample steps, one scalar loop (sample steps also
+  // accumulate the observables there).
+#if defined(__AVX2__)
+  static constexpr bool vector_pair_loop = true;
+#else
+  static constexpr bool vector_pair_loop = false;  // SSE2 has no gathers: the blocked loop is slower
+#endif
   template <bool Sample>
   void accumulate_range(std::size_t k0, std::size_t k1, double* __restrict fx, double* __restrict fy,
                         double* __restrict tq, double& wxx, double& wyy, ContactSample* cs) {
     RunState& s = s_;
-    const double* __restrict x = s.x.data();
-    const double* __restrict y = s.y.data();
-    const double* __restrict vx = s.vx.data();
-    const double* __restrict vy = s.vy.data();
-    const double* __restrict om = s.omega.data();
-    const double* __restrict rad = s.radius.data();
+    const PairInputs in = pair_inputs();
     const int* __restrict pi = s.pairs.i.data();
     const int* __restrict pj = s.pairs.j.data();
-    const signed char* __restrict img = s.pairs.image.data();
-    const double* __restrict eta = s.pairs.eta_n.data();
-    const double* __restrict vpx = vpx_.data();
-    const double* __restrict vpy = vpy_.data();
-    double* __restrict xi = frictional ? s.pairs.xi.data() : nullptr;
-    const double L_x = s.L_x, inv_L_x = 1.0 / s.L_x;
-    const double L_y = DriveT::periodic_y ? s.L_y : 0.0;
-    const double off = DriveT::periodic_y ? s.le_offset : 0.0;
-    const double shear_v = DriveT::periodic_y ? s.gammadot * s.L_y : 0.0;
-    const double dt = law_.dt, hdt = 0.5 * dt;
-    const int n_free = s.n_free;
+    const double* __restrict rad = s.radius.data();
     double lwxx = 0, lwyy = 0;  // local: kept in registers
-    for (std::size_t k = k0; k < k1; ++k) {
-      const int i = pi[k], j = pj[k];
-      double sg = 0;
-      if constexpr (DriveT::periodic_y) sg = img[k];
-      double dx = x[i] - x[j] - sg * off;
-      dx -= L_x * round_to_integer(dx * inv_L_x);
-      const double dy = y[i] - y[j] - sg * L_y;
-      const double r2 = dx * dx + dy * dy;
-      const double R = rad[i] + rad[j];
-      if (r2 >= R * R) {
-        if constexpr (frictional) xi[k] = 0;  // contact lost: the spring is released
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double nx = dx * inv_r, ny = dy * inv_r;
-      PairState ps;
-      ps.h = R - r;
-      if constexpr (damped || Sample) ps.u_n = (vpx[i] - vpx[j] - sg * shear_v) * nx + (vpy[i] - vpy[j]) * ny;
-      if constexpr (damped) ps.eta_n = eta[k];
-      [[maybe_unused]] const double gx = vx[i] - vx[j] - sg * shear_v, gy = vy[i] - vy[j];
-      if constexpr (frictional || damped) {
-        // branch vector at t: r(t+dt) − dt·v(t+dt/2), exactly what the drift produced
-        const double px = dx - dt * gx, py = dy - dt * gy;
-        const double rp2 = px * px + py * py;
-        if (rp2 >= R * R) {  // the surfaces touched during this step
-          const double rp = std::sqrt(rp2);
-          const double theta = (rp - R) / (rp - r);
-          ps.in_contact = 1.0 - theta;
-          ps.dashpot_weight = 1.5 - theta;
+    if constexpr (!Sample && vector_pair_loop) {
+      constexpr std::size_t B = 64;
+      alignas(64) double bFx[B], bFy[B], bFt[B], bWx[B], bWy[B];
+      for (std::size_t kb = k0; kb < k1; kb += B) {
+        const std::size_t nb = std::min(B, k1 - kb);
+#pragma omp simd
+        for (std::size_t q = 0; q < nb; ++q) {
+          const std::size_t k = kb + q;
+          const PairResult p = pair_force<true>(in, k, pi[k], pj[k], false);
+          bFx[q] = p.Fx;
+          bFy[q] = p.Fy;
+          bFt[q] = p.touching ? p.f_t : 0.0;
+          bWx[q] = p.Fx * p.dx;
+          bWy[q] = p.Fy * p.dy;
+        }
+        for (std::size_t q = 0; q < nb; ++q) {
+          const int i = pi[kb + q], j = pj[kb + q];
+          fx[i] += bFx[q];
+          fy[i] += bFy[q];
+          fx[j] -= bFx[q];
+          fy[j] -= bFy[q];
+          if constexpr (frictional) {
+            tq[i] -= rad[i] * bFt[q];
+            tq[j] -= rad[j] * bFt[q];
+          }
+          if constexpr (DriveT::needs_virial) {
+            lwxx += bWx[q];
+            lwyy += bWy[q];
+          }
         }
       }
-      if constexpr (frictional) {
-        const double mx = dx - hdt * gx, my = dy - hdt * gy;  // branch vector at t + dt/2
-        const double inv_m = 1.0 / std::sqrt(mx * mx + my * my);
-        ps.g_t = (-gx * my + gy * mx) * inv_m - (om[i] * rad[i] + om[j] * rad[j]);
-      }
-      double dummy = 0;
-      double& xik = [&]() -> double& {
-        if constexpr (frictional) return xi[k]; else return dummy;
-      }();
-      const ContactForce cf = law_(ps, xik);
-      const double Fx = cf.f_n * nx - cf.f_t * ny;
-      const double Fy = cf.f_n * ny + cf.f_t * nx;
-      fx[i] += Fx;
-      fy[i] += Fy;
-      fx[j] -= Fx;
-      fy[j] -= Fy;
-      if constexpr (frictional) {
-        tq[i] -= rad[i] * cf.f_t;
-        tq[j] -= rad[j] * cf.f_t;
-      }
-      if constexpr (DriveT::needs_virial || Sample) {
-        lwxx += Fx * dx;
-        lwyy += Fy * dy;
-      }
-      if constexpr (Sample) {
+    } else {
+      [[maybe_unused]] const int n_free = s.n_free;
+      for (std::size_t k = k0; k < k1; ++k) {
+        const int i = pi[k], j = pj[k];
+        const PairResult p = pair_force<false>(in, k, i, j, Sample);
+        if (!p.touching) continue;
+        fx[i] += p.Fx;
+        fy[i] += p.Fy;
+        fx[j] -= p.Fx;
+        fy[j] -= p.Fy;
+        if constexpr (frictional) {
+          tq[i] -= rad[i] * p.f_t;
+          tq[j] -= rad[j] * p.f_t;
+        }
+        if constexpr (DriveT::needs_virial || Sample) {
+          lwxx += p.Fx * p.dx;
+          lwyy += p.Fy * p.dy;
+        }
+        if constexpr (Sample) {
         ContactSample& c = *cs;
-        c.w_xy += Fx * dy;
-        c.w_yx += Fy * dx;
+        c.w_xy += p.Fx * p.dy;
+        c.w_yx += p.Fy * p.dx;
         ++c.n_contacts;
         c.z_sum += j < n_free ? 2.0 : 1.0;
-        if (cf.sliding) ++c.n_sliding;
-        if (c.want_sliding_velocity && cf.sliding) {
-          double gt = ps.g_t;
-          if constexpr (!frictional) gt = (-gx * ny + gy * nx) - (om[i] * rad[i] + om[j] * rad[j]);
+        if (p.sliding) ++c.n_sliding;
+        if (c.want_sliding_velocity && p.sliding) {
+          double gt = p.g_t;
+          if constexpr (!frictional) gt = (-p.gx * p.ny + p.gy * p.nx) - (in.om[i] * rad[i] + in.om[j] * rad[j]);
           c.slip_sum += std::abs(gt);
           c.slip2_sum += gt * gt;
           ++c.n_slip;
         }
-        if (c.want_noise) {
-          c.m_un2_sum += ps.u_n * ps.u_n / (s.inv_mass[i] + s.inv_mass[j]);
-        }
+        if (c.want_noise) c.m_un2_sum += p.u_n * p.u_n / (s.inv_mass[i] + s.inv_mass[j]);
         if constexpr (frictional)
-          if (c.want_pdf && !cf.sliding) c.pdf->add(cf.f_n - std::abs(cf.f_t) / c.mu_p);  // p D̄ = 1
+          if (c.want_pdf && !p.sliding) c.pdf->add(p.f_n - std::abs(p.f_t) / c.mu_p);  // p D̄ = 1
+        }
       }
     }
     wxx += lwxx;
