@@ -9,7 +9,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(GOUGE_NATIVE "Compile for this host's CPU (-march=native); binaries are not portable" OFF)
+# On by default: the force loop vectorises with gathers only on AVX2/AVX-512 targets; results
+# are bit-identical to a portable build (no FMA contraction, docs/performance.md). OFF builds
+# binaries that run on any x86-64 (e.g. a cluster of mixed CPUs).
+option(GOUGE_NATIVE "Compile for this host's CPU (-march=native); binaries are not portable" ON)
 option(GOUGE_OPENMP "Enable OpenMP threads inside one run (--threads)" ON)
 option(GOUGE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks in bench/" ON)
 

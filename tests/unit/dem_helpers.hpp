@@ -2,6 +2,7 @@
 // Small systems for the DEM unit and validation tests: a periodic (Lees–Edwards, γ̇ = 0) box
 // with a few disks placed by hand, stepped by the library's own Simulation.
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -34,6 +35,20 @@ inline RunState random_gas(int n, double phi, std::mt19937_64& rng) {
   std::vector<double> x, y;
   place_random(x, y, r, {L, 0.0, L, true}, rng, phi);
   return make_state(x, y, r, L);
+}
+
+// A sheared gas of 300 disks at φ = 0.55 with velocities uniform in [−1, 1] (fast: contact
+// onsets and fast pairs every step), γ̇ = 0.3.
+inline RunState dense_gas(std::uint64_t seed) {
+  const int n = 300;
+  std::mt19937_64 rng(seed);
+  RunState s = random_gas(n, 0.55, rng);
+  for (int a = 0; a < n; ++a) {
+    s.vx[a] = 2 * uniform01(rng) - 1;
+    s.vy[a] = 2 * uniform01(rng) - 1;
+  }
+  s.gammadot = 0.3;
+  return s;
 }
 
 inline double kinetic_energy(const RunState& s) {

@@ -15,18 +15,6 @@ using namespace gouge::dem::testing;
 #if defined(GOUGE_HAVE_OPENMP)
 namespace {
 
-RunState dense_gas(std::uint64_t seed) {
-  const int n = 300;
-  std::mt19937_64 rng(seed);
-  RunState s = random_gas(n, 0.55, rng);
-  for (int a = 0; a < n; ++a) {
-    s.vx[a] = 2 * uniform01(rng) - 1;
-    s.vy[a] = 2 * uniform01(rng) - 1;
-  }
-  s.gammadot = 0.3;
-  return s;
-}
-
 using Sim = Simulation<FrictionalDamped, LeesEdwards>;
 
 Sim make_sim(RunState& s, int threads) {

@@ -48,7 +48,7 @@ struct RunConfig {
   double strain_transient = 1.0;   // strain sheared before measuring
   double strain_measure = 2.0;     // strain over which observables are sampled
   double sample_every = 0.01;      // strain between samples
-  double skin = 0.3;               // Verlet-list skin [D̄]
+  double skin = 0.1;               // Verlet-list skin [D̄] (fastest of 0.1–0.3 here, docs/performance.md)
   int threads = 1;                 // OpenMP threads inside the run
   IntegratorKind integrator = IntegratorKind::velocity_verlet;
 };

@@ -35,6 +35,13 @@
 
 namespace gouge::dem {
 
+// (1 + ε)^(−1/2) by its binomial series to ε³ (the mid-step tangent's norm, where ε ~ dt|g|/r
+// is ~10⁻⁶ in dense flow): its coefficients decrease, so for |ε| ≤ inv_sqrt1p_series_max the
+// remainder is below 35/128 ε⁴/(1 − |ε|) < 0.28 ε⁴ ≤ 2.8·10⁻¹³; the force loop takes the exact
+// square root beyond (tests/unit/dem_pair_kernel.cpp).
+inline constexpr double inv_sqrt1p_series_max = 1e-3;
+inline double inv_sqrt1p_series(double eps) { return 1.0 + eps * (-0.5 + eps * (0.375 - 0.3125 * eps)); }
+
 // nearbyint(t) for |t| < 2^51 in the default rounding mode, inline (std::nearbyint is a libm
 // call without SSE4.1, and the call made the pair loop spill its registers). Exact: adding and
 // subtracting 1.5·2^52 rounds t to an integer in round-to-nearest-even, like nearbyint; the
@@ -360,6 +367,10 @@ class Simulation {
     RunState& s = s_;
     const std::size_t np = s.pairs.size();
     const std::size_t n = static_cast<std::size_t>(s.n_total());
+    if constexpr (frictional) {  // surface speeds ω r, once per disk instead of once per pair side
+      wr_.resize(n);
+      for (std::size_t a = 0; a < n; ++a) wr_[a] = s.omega[a] * s.radius[a];
+    }
     double wxx = 0, wyy = 0;
     if (threads_ <= 1) {
       if (s.fx_ext.empty()) {
@@ -456,6 +467,7 @@ class Simulation {
     const double* __restrict vx;
     const double* __restrict vy;
     const double* __restrict om;
+    const double* __restrict wr;  // ω r of each disk at t + dt/2 (frictional laws)
     const double* __restrict rad;
     const double* __restrict vpx;
     const double* __restrict vpy;
@@ -467,7 +479,7 @@ class Simulation {
 
   PairInputs pair_inputs() {
     RunState& s = s_;
-    PairInputs in{s.x.data(), s.y.data(), s.vx.data(), s.vy.data(), s.omega.data(), s.radius.data(),
+    PairInputs in{s.x.data(), s.y.data(), s.vx.data(), s.vy.data(), s.omega.data(), wr_.data(), s.radius.data(),
                   vpx_.data(), vpy_.data(), s.pairs.image.data(), s.pairs.eta_n.data(),
                   frictional ? s.pairs.xi.data() : nullptr,
                   s.L_x, 1.0 / s.L_x, 0, 0, 0, law_.dt, 0.5 * law_.dt};
@@ -486,10 +498,15 @@ class Simulation {
   // width.
   struct PairResult {
     bool touching, sliding;
+    bool rare;  // Vector form only: a touching pair it did not finish (onset, fast pair)
     double dx, dy, nx, ny, gx, gy, Fx, Fy, f_n, f_t, g_t, u_n;
   };
 
-  // Vector = false: a pair that does not touch returns at once (the scalar loop).
+  // Vector = false (the scalar loop): a pair that does not touch returns at once, and the two
+  // rare cases are evaluated in place — contact onset inside the step, and a fast pair whose
+  // mid-step norm needs the exact square root. Vector = true: no branches; it evaluates every
+  // pair as if neither rare case applied and flags those where one does (`rare`), for the
+  // caller to redo with the scalar form, so both forms give the same bits for every pair.
   template <bool Vector>
   [[gnu::always_inline]] PairResult pair_force(const PairInputs& in, std::size_t k, int i, int j,
                                                bool need_un) const {
@@ -516,21 +533,35 @@ class Simulation {
     if (damped || need_un) ps.u_n = (in.vpx[i] - in.vpx[j] - sg * in.shear_v) * nx + (in.vpy[i] - in.vpy[j]) * ny;
     if constexpr (damped) ps.eta_n = in.eta[k];
     const double gx = in.vx[i] - in.vx[j] - sg * in.shear_v, gy = in.vy[i] - in.vy[j];
+    [[maybe_unused]] bool rare = false;
     if constexpr (frictional || damped) {
       // branch vector at t: r(t+dt) − dt·v(t+dt/2), exactly what the drift produced
       const double px = dx - in.dt * gx, py = dy - in.dt * gy;
       const double rp2 = px * px + py * py;
-      const bool onset = rp2 >= R * R;  // the surfaces touched during this step
-      const double rp = std::sqrt(rp2);
-      const double theta = (rp - R) / (rp - r);  // discarded (possibly inf) unless onset
-      ps.in_contact = onset ? 1.0 - theta : 1.0;
-      ps.dashpot_weight = onset ? 1.5 - theta : 1.0;
+      if constexpr (Vector) {
+        rare = rp2 >= R * R;  // the surfaces touched during this step
+      } else if (rp2 >= R * R) {
+        const double rp = std::sqrt(rp2);
+        const double theta = (rp - R) / (rp - r);
+        ps.in_contact = 1.0 - theta;
+        ps.dashpot_weight = 1.5 - theta;
+      }
     }
     if constexpr (frictional) {
-      const double mx = dx - in.hdt * gx, my = dy - in.hdt * gy;  // branch vector at t + dt/2
-      const double inv_m = 1.0 / std::sqrt(mx * mx + my * my);
-      ps.g_t = (-gx * my + gy * mx) * inv_m - (in.om[i] * in.rad[i] + in.om[j] * in.rad[j]);
+      // unit tangent at t + dt/2 from the branch vector m = d − (dt/2) g there; g × m = g × d,
+      // and |m|⁻¹ = r⁻¹ (1 + ε)^(−1/2), ε = (dt/2)((dt/2)|g|² − 2 d·g)/r² (inv_sqrt1p_series)
+      const double dg = dx * gx + dy * gy, g2 = gx * gx + gy * gy;
+      const double eps = in.hdt * (in.hdt * g2 - 2 * dg) * (inv_r * inv_r);
+      double inv_m = inv_r * inv_sqrt1p_series(eps);
+      if constexpr (Vector) {
+        rare = rare | (std::abs(eps) > inv_sqrt1p_series_max);
+      } else if (std::abs(eps) > inv_sqrt1p_series_max) {
+        const double mx = dx - in.hdt * gx, my = dy - in.hdt * gy;
+        inv_m = 1.0 / std::sqrt(mx * mx + my * my);
+      }
+      ps.g_t = (gy * dx - gx * dy) * inv_m - (in.wr[i] + in.wr[j]);
     }
+    if constexpr (Vector) p.rare = p.touching & rare;
     double xi_k = 0;
     if constexpr (frictional) xi_k = in.xi[k];
     const ContactForce cf = law_(ps, xi_k);
@@ -575,20 +606,46 @@ class Simulation {
     double lwxx = 0, lwyy = 0;  // local: kept in registers
     if constexpr (!Sample && vector_pair_loop) {
       constexpr std::size_t B = 64;
-      alignas(64) double bFx[B], bFy[B], bFt[B], bWx[B], bWy[B];
+      alignas(64) double bFx[B], bFy[B], bFt[B], bWx[B], bWy[B], bXi[B];
+      alignas(64) int bRare[B], bTouch[B], touching[B];
       for (std::size_t kb = k0; kb < k1; kb += B) {
         const std::size_t nb = std::min(B, k1 - kb);
-#pragma omp simd
+        int n_rare = 0;
+#pragma omp simd reduction(+ : n_rare)
         for (std::size_t q = 0; q < nb; ++q) {
           const std::size_t k = kb + q;
+          if constexpr (frictional) bXi[q] = in.xi[k];  // the spring before this step, for a redo
           const PairResult p = pair_force<true>(in, k, pi[k], pj[k], false);
           bFx[q] = p.Fx;
           bFy[q] = p.Fy;
           bFt[q] = p.touching ? p.f_t : 0.0;
           bWx[q] = p.Fx * p.dx;
           bWy[q] = p.Fy * p.dy;
+          bRare[q] = p.rare;
+          bTouch[q] = p.touching;
+          n_rare += p.rare;
         }
+        if (n_rare > 0) {  // onsets and fast pairs: the scalar form, from the spring before the step
+          for (std::size_t q = 0; q < nb; ++q) {
+            if (!bRare[q]) continue;
+            const std::size_t k = kb + q;
+            if constexpr (frictional) in.xi[k] = bXi[q];
+            const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
+            bFx[q] = p.Fx;
+            bFy[q] = p.Fy;
+            bFt[q] = p.f_t;
+            bWx[q] = p.Fx * p.dx;
+            bWy[q] = p.Fy * p.dy;
+          }
+        }
+        // the touching pairs of the block, in order (branch-free compaction), then their sums
+        int n_touch = 0;
         for (std::size_t q = 0; q < nb; ++q) {
+          touching[n_touch] = static_cast<int>(q);
+          n_touch += bTouch[q];
+        }
+        for (int t = 0; t < n_touch; ++t) {
+          const std::size_t q = static_cast<std::size_t>(touching[t]);
           const int i = pi[kb + q], j = pj[kb + q];
           fx[i] += bFx[q];
           fy[i] += bFy[q];
@@ -651,6 +708,7 @@ class Simulation {
   DriveT drive_;
   double zeta_, skin_, r_cut_ = 0;
   std::vector<double> vpx_, vpy_;  // predicted v(t+dt) (dashpots, sampled u_N): scratch of one step
+  std::vector<double> wr_;         // ω r per disk (frictional laws): scratch of one evaluation
   double w_xx_ = 0, w_yy_ = 0;     // scratch of one evaluation
   StepTimers timers_;
   int sort_every_ = 0;             // spatial re-sort every this many rebuilds (0: never)
