@@ -91,76 +91,214 @@ class Simulation {
     rebuild();
     vpx_ = s_.vx;
     vpy_ = s_.vy;
+    surface_speeds(0, s_.n_total());
     compute_forces<false>(nullptr);
     finish_virial();
   }
 
   template <bool Sample>
   void step(ContactSample* sample = nullptr) {
+#if defined(GOUGE_HAVE_OPENMP)
+    if (threads_ > 1) {
+      step_threaded<Sample>(sample);
+      return;
+    }
+#endif
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     RunState& s = s_;
-    const double dt = law_.dt, hdt = 0.5 * dt;
+    const double dt = law_.dt;
     const int n_free = s.n_free, n = s.n_total();
     drive_.begin_step(s, dt);
-    half_kick(n_free);
+    half_kick_range(0, n_free);
     drive_.after_half_kick(s, dt);
-    const AffineFlow u = drive_.flow(s);
-    double max_d2 = 0;
-    {
-      // element-wise, so vectorised code rounds exactly like scalar code; the max is exact in any order
-      double* __restrict x = s.x.data();
-      double* __restrict y = s.y.data();
-      const double* __restrict vx = s.vx.data();
-      const double* __restrict vy = s.vy.data();
-      double* __restrict ddx = s.disp_x.data();
-      double* __restrict ddy = s.disp_y.data();
-      const double ua = u.a, ub = u.b;
-#pragma omp simd reduction(max : max_d2)
-      for (int a = 0; a < n; ++a) {
-        const double y_mid = y[a] + hdt * vy[a];
-        x[a] += dt * vx[a];
-        y[a] += dt * vy[a];
-        ddx[a] += dt * (vx[a] - (ua + ub * y_mid));
-        ddy[a] += dt * vy[a];
-        const double d2 = ddx[a] * ddx[a] + ddy[a] * ddy[a];
-        max_d2 = max_d2 < d2 ? d2 : max_d2;
-      }
-    }
+    const double max_d2 = drift_range(0, n, drive_.flow(s));
     drive_.after_drift(s, dt, r_cut_);
     const auto t1 = clock::now();
     if (s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_) rebuild();
     const auto t2 = clock::now();
     if constexpr (damped || Sample) {
-      const double* __restrict vx = s.vx.data();
-      const double* __restrict vy = s.vy.data();
-      const double* __restrict fx = s.fx.data();
-      const double* __restrict fy = s.fy.data();
-      const double* __restrict im = s.inv_mass.data();
-      double* __restrict px = vpx_.data();
-      double* __restrict py = vpy_.data();
-      for (int a = 0; a < n; ++a) {
-        px[a] = vx[a] + hdt * fx[a] * im[a];
-        py[a] = vy[a] + hdt * fy[a] * im[a];
-      }
+      predict_range(0, n);
       drive_.predict(s, dt, vpy_);
     }
+    surface_speeds(0, n);
     compute_forces<Sample>(sample);
     const auto t3 = clock::now();
-    double kyy = 0, kxx = 0;
     const AffineFlow u1 = drive_.flow(s);
-    half_kick(n_free);
-    if constexpr (DriveT::needs_virial) {
-      const double* __restrict vx = s.vx.data();
-      const double* __restrict vy = s.vy.data();
-      const double* __restrict y = s.y.data();
-      const double* __restrict m = s.mass.data();
-      for (int a = 0; a < n_free; ++a) {
-        const double wx = vx[a] - u1(y[a]);
-        kxx += m[a] * wx * wx;
-        kyy += m[a] * vy[a] * vy[a];
+    half_kick_range(0, n_free);
+    double kxx = 0, kyy = 0;
+    if constexpr (DriveT::needs_virial) kinetic_range(0, n_free, u1, kxx, kyy);
+    finish_step(kxx, kyy);
+    const auto t4 = clock::now();
+    timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
+    timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
+    timers_.force += std::chrono::duration<double>(t3 - t2).count();
+  }
+
+#if defined(GOUGE_HAVE_OPENMP)
+  // The same step with threads_ threads in one parallel region: every element-wise phase on the
+  // thread's fixed range of disks (the kick, drift and predictor of a disk need only its own
+  // data, so they run without a barrier in between), the drive and the list rebuild by one
+  // thread, the pair list split as in compute_forces. Deterministic for a given thread count.
+  // Timers: "force" also holds the force reduction and the second kick.
+  template <bool Sample>
+  void step_threaded(ContactSample* sample) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    RunState& s = s_;
+    const double dt = law_.dt;
+    const int n_free = s.n_free, n = s.n_total(), T = threads_;
+    drive_.begin_step(s, dt);
+    drive_.after_half_kick(s, dt);  // drive-controlled disks only: independent of the free disks' kick
+    const AffineFlow u = drive_.flow(s);
+    threads_begin<Sample>(sample);
+    thread_max_.assign(static_cast<std::size_t>(T), 0.0);
+    thread_k_.assign(2 * static_cast<std::size_t>(T), 0.0);
+    clock::time_point t1, t2;
+    AffineFlow u1;
+#pragma omp parallel num_threads(T)
+    {
+      const int t = omp_get_thread_num();
+      const auto [a0, a1] = thread_rows(t, n);
+      const int f1 = std::min(a1, n_free);
+      half_kick_range(a0, f1);
+      thread_max_[t] = drift_range(a0, a1, u);
+      if constexpr (damped || Sample) predict_range(a0, a1);
+#pragma omp barrier
+#pragma omp single
+      {
+        drive_.after_drift(s, dt, r_cut_);
+        t1 = clock::now();
+        const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
+        if (s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_) rebuild();
+        t2 = clock::now();
+        if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+        u1 = drive_.flow(s);
+        if (wr_.size() != static_cast<std::size_t>(n)) wr_.resize(static_cast<std::size_t>(n));
+      }  // implicit barrier
+      surface_speeds(a0, a1);
+#pragma omp barrier
+      thread_forces<Sample>(t);
+#pragma omp barrier
+      thread_reduce(a0, a1);
+      half_kick_range(a0, f1);
+      if constexpr (DriveT::needs_virial) {
+        double kx = 0, ky = 0;  // local, stored once (no false sharing)
+        kinetic_range(a0, f1, u1, kx, ky);
+        thread_k_[2 * t] = kx;
+        thread_k_[2 * t + 1] = ky;
       }
     }
+    double wxx = 0, wyy = 0;
+    threads_end<Sample>(sample, wxx, wyy);
+    w_xx_ = wxx;
+    w_yy_ = wyy;
+    if constexpr (Sample) {
+      sample->w_xx = wxx;
+      sample->w_yy = wyy;
+    }
+    double kxx = 0, kyy = 0;
+    for (int t = 0; t < T; ++t) {
+      kxx += thread_k_[2 * t];
+      kyy += thread_k_[2 * t + 1];
+    }
+    const auto t3 = clock::now();
+    finish_step(kxx, kyy);
+    const auto t4 = clock::now();
+    timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
+    timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
+    timers_.force += std::chrono::duration<double>(t3 - t2).count();
+  }
+#endif
+
+  // ---- element-wise phases of a step on disks [a0, a1) (vectorisable, exact in any order) ----
+  // v += dt/2 F/m, ω += dt/2 τ/I (free disks).
+  void half_kick_range(int a0, int a1) {
+    const double hdt = 0.5 * law_.dt;
+    double* __restrict vx = s_.vx.data();
+    double* __restrict vy = s_.vy.data();
+    const double* __restrict fx = s_.fx.data();
+    const double* __restrict fy = s_.fy.data();
+    const double* __restrict im = s_.inv_mass.data();
+    for (int a = a0; a < a1; ++a) {
+      vx[a] += hdt * fx[a] * im[a];
+      vy[a] += hdt * fy[a] * im[a];
+    }
+    if constexpr (frictional) {
+      double* __restrict om = s_.omega.data();
+      const double* __restrict tq = s_.torque.data();
+      const double* __restrict ii = s_.inv_inertia.data();
+      for (int a = a0; a < a1; ++a) om[a] += hdt * tq[a] * ii[a];
+    }
+  }
+
+  // r += dt v; the non-affine displacement since the last rebuild; returns its largest square.
+  double drift_range(int a0, int a1, const AffineFlow& u) {
+    const double dt = law_.dt, hdt = 0.5 * dt;
+    double* __restrict x = s_.x.data();
+    double* __restrict y = s_.y.data();
+    const double* __restrict vx = s_.vx.data();
+    const double* __restrict vy = s_.vy.data();
+    double* __restrict ddx = s_.disp_x.data();
+    double* __restrict ddy = s_.disp_y.data();
+    const double ua = u.a, ub = u.b;
+    double max_d2 = 0;
+#pragma omp simd reduction(max : max_d2)
+    for (int a = a0; a < a1; ++a) {
+      const double y_mid = y[a] + hdt * vy[a];
+      x[a] += dt * vx[a];
+      y[a] += dt * vy[a];
+      ddx[a] += dt * (vx[a] - (ua + ub * y_mid));
+      ddy[a] += dt * vy[a];
+      const double d2 = ddx[a] * ddx[a] + ddy[a] * ddy[a];
+      max_d2 = max_d2 < d2 ? d2 : max_d2;
+    }
+    return max_d2;
+  }
+
+  // predicted v(t+dt) ≈ v(t+dt/2) + dt/2 F(t)/m for the dashpots and the sampled u_N
+  void predict_range(int a0, int a1) {
+    const double hdt = 0.5 * law_.dt;
+    const double* __restrict vx = s_.vx.data();
+    const double* __restrict vy = s_.vy.data();
+    const double* __restrict fx = s_.fx.data();
+    const double* __restrict fy = s_.fy.data();
+    const double* __restrict im = s_.inv_mass.data();
+    double* __restrict px = vpx_.data();
+    double* __restrict py = vpy_.data();
+    for (int a = a0; a < a1; ++a) {
+      px[a] = vx[a] + hdt * fx[a] * im[a];
+      py[a] = vy[a] + hdt * fy[a] * im[a];
+    }
+  }
+
+  // surface speeds ω r, once per disk instead of once per pair side (frictional laws)
+  void surface_speeds(int a0, int a1) {
+    if constexpr (frictional) {
+      wr_.resize(static_cast<std::size_t>(s_.n_total()));
+      for (int a = a0; a < a1; ++a) wr_[a] = s_.omega[a] * s_.radius[a];
+    }
+  }
+
+  // kinetic stress sums Σ m (v_x − u(y))², Σ m v_y² of free disks [a0, a1)
+  void kinetic_range(int a0, int a1, const AffineFlow& u1, double& kxx, double& kyy) const {
+    const double* __restrict vx = s_.vx.data();
+    const double* __restrict vy = s_.vy.data();
+    const double* __restrict y = s_.y.data();
+    const double* __restrict m = s_.mass.data();
+    double sx = kxx, sy = kyy;
+    for (int a = a0; a < a1; ++a) {
+      const double wx = vx[a] - u1(y[a]);
+      sx += m[a] * wx * wx;
+      sy += m[a] * vy[a] * vy[a];
+    }
+    kxx = sx;
+    kyy = sy;
+  }
+
+  void finish_step(double kxx, double kyy) {
+    RunState& s = s_;
+    const double dt = law_.dt;
     drive_.end_step(s, dt);
     if constexpr (DriveT::needs_virial) {
       const double A = drive_.area(s);
@@ -170,10 +308,6 @@ class Simulation {
     ++s.step;
     s.time += dt;
     s.strain += s.gammadot * dt;
-    const auto t4 = clock::now();
-    timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
-    timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
-    timers_.force += std::chrono::duration<double>(t3 - t2).count();
   }
 
   // Spatial re-sorting: every `every`-th list rebuild (0: never, the default) the free disks are
@@ -182,26 +316,6 @@ class Simulation {
   // RunState::id records the original index; restore_order() undoes the permutation.
   void set_sort_every(int every) { sort_every_ = every; }
   std::int64_t sorts() const { return sorts_; }
-
-  // v += dt/2 F/m, ω += dt/2 τ/I for the free disks (element-wise: vectorisable, exact).
-  void half_kick(int n_free) {
-    const double hdt = 0.5 * law_.dt;
-    double* __restrict vx = s_.vx.data();
-    double* __restrict vy = s_.vy.data();
-    const double* __restrict fx = s_.fx.data();
-    const double* __restrict fy = s_.fy.data();
-    const double* __restrict im = s_.inv_mass.data();
-    for (int a = 0; a < n_free; ++a) {
-      vx[a] += hdt * fx[a] * im[a];
-      vy[a] += hdt * fy[a] * im[a];
-    }
-    if constexpr (frictional) {
-      double* __restrict om = s_.omega.data();
-      const double* __restrict tq = s_.torque.data();
-      const double* __restrict ii = s_.inv_inertia.data();
-      for (int a = 0; a < n_free; ++a) om[a] += hdt * tq[a] * ii[a];
-    }
-  }
 
   void rebuild() {
     drive_.wrap(s_);
@@ -318,7 +432,7 @@ class Simulation {
     apply(s.x); apply(s.y); apply(s.vx); apply(s.vy); apply(s.omega);
     apply(s.fx); apply(s.fy); apply(s.torque); apply(s.radius); apply(s.mass);
     apply(s.inv_mass); apply(s.inv_inertia); apply(s.fx_ext); apply(s.fy_ext);
-    apply(s.disp_x); apply(s.disp_y); apply(vpx_); apply(vpy_); apply(s.id);
+    apply(s.disp_x); apply(s.disp_y); apply(vpx_); apply(vpy_); apply(wr_); apply(s.id);
     // re-index the pairs: inv[old] = new
     std::vector<int>& inv = perm_inv_;
     inv.resize(static_cast<std::size_t>(N));
@@ -367,10 +481,6 @@ class Simulation {
     RunState& s = s_;
     const std::size_t np = s.pairs.size();
     const std::size_t n = static_cast<std::size_t>(s.n_total());
-    if constexpr (frictional) {  // surface speeds ω r, once per disk instead of once per pair side
-      wr_.resize(n);
-      for (std::size_t a = 0; a < n; ++a) wr_[a] = s.omega[a] * s.radius[a];
-    }
     double wxx = 0, wyy = 0;
     if (threads_ <= 1) {
       if (s.fx_ext.empty()) {
@@ -384,72 +494,16 @@ class Simulation {
       accumulate_range<Sample>(0, np, s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, cs);
     } else {
 #if defined(GOUGE_HAVE_OPENMP)
-      // Deterministic for a given thread count: a fixed static split of the pair list, one
-      // force buffer and one sample accumulator per thread, reduced in thread order.
-      const int T = threads_;
-      if (buf_.size() != static_cast<std::size_t>(T) * 3 * n) buf_.assign(static_cast<std::size_t>(T) * 3 * n, 0.0);
-      thread_w_.assign(2 * static_cast<std::size_t>(T), 0.0);
-      if constexpr (Sample) {
-        thread_cs_.assign(static_cast<std::size_t>(T), *cs);
-        thread_pdf_.assign(static_cast<std::size_t>(T), cs->pdf ? *cs->pdf : LogHistogram{});
-        for (int t = 0; t < T; ++t) {
-          thread_cs_[t].reset();
-          thread_pdf_[t].counts.assign(thread_pdf_[t].counts.size(), 0);
-          thread_pdf_[t].below = thread_pdf_[t].above = thread_pdf_[t].total = 0;
-          thread_cs_[t].pdf = cs->pdf ? &thread_pdf_[t] : nullptr;
-        }
-      }
-#pragma omp parallel num_threads(T)
+      threads_begin<Sample>(cs);
+#pragma omp parallel num_threads(threads_)
       {
         const int t = omp_get_thread_num();
-        double* bx = buf_.data() + static_cast<std::size_t>(t) * 3 * n;
-        double* by = bx + n;
-        double* bt = by + n;
-        std::fill(bx, bx + 3 * n, 0.0);
-        const std::size_t k0 = np * static_cast<std::size_t>(t) / T, k1 = np * static_cast<std::size_t>(t + 1) / T;
-        double twxx = 0, twyy = 0;
-        accumulate_range<Sample>(k0, k1, bx, by, bt, twxx, twyy, Sample ? &thread_cs_[t] : nullptr);
-        thread_w_[2 * t] = twxx;
-        thread_w_[2 * t + 1] = twyy;
+        thread_forces<Sample>(t);
 #pragma omp barrier
-#pragma omp for schedule(static)
-        for (std::size_t a = 0; a < n; ++a) {
-          double sx = s.fx_ext.empty() ? 0.0 : s.fx_ext[a], sy = s.fy_ext.empty() ? 0.0 : s.fy_ext[a], st = 0;
-          for (int q = 0; q < T; ++q) {
-            const double* b = buf_.data() + static_cast<std::size_t>(q) * 3 * n;
-            sx += b[a];
-            sy += b[n + a];
-            st += b[2 * n + a];
-          }
-          s.fx[a] = sx;
-          s.fy[a] = sy;
-          if constexpr (frictional) s.torque[a] = st;
-        }
+        const auto [a0, a1] = thread_rows(t, static_cast<int>(n));
+        thread_reduce(a0, a1);
       }
-      for (int t = 0; t < T; ++t) {
-        wxx += thread_w_[2 * t];
-        wyy += thread_w_[2 * t + 1];
-      }
-      if constexpr (Sample) {
-        for (int t = 0; t < T; ++t) {
-          const ContactSample& c = thread_cs_[t];
-          cs->w_xy += c.w_xy;
-          cs->w_yx += c.w_yx;
-          cs->n_contacts += c.n_contacts;
-          cs->n_sliding += c.n_sliding;
-          cs->z_sum += c.z_sum;
-          cs->slip_sum += c.slip_sum;
-          cs->slip2_sum += c.slip2_sum;
-          cs->n_slip += c.n_slip;
-          cs->m_un2_sum += c.m_un2_sum;
-          if (cs->pdf) {
-            for (std::size_t b = 0; b < cs->pdf->counts.size(); ++b) cs->pdf->counts[b] += thread_pdf_[t].counts[b];
-            cs->pdf->below += thread_pdf_[t].below;
-            cs->pdf->above += thread_pdf_[t].above;
-            cs->pdf->total += thread_pdf_[t].total;
-          }
-        }
-      }
+      threads_end<Sample>(cs, wxx, wyy);
 #endif
     }
     w_xx_ = wxx;
@@ -457,6 +511,97 @@ class Simulation {
     if constexpr (Sample) {
       cs->w_xx = wxx;
       cs->w_yy = wyy;
+    }
+  }
+
+  // ---- threads (threads_ > 1): deterministic for a given thread count: a fixed static split
+  // of the pair list, one force buffer and one sample accumulator per thread, reduced in thread
+  // order; element-wise loops split into fixed contiguous ranges.
+  std::pair<int, int> thread_rows(int t, int n) const {
+    const auto T = static_cast<std::int64_t>(threads_);
+    return {static_cast<int>(n * t / T), static_cast<int>(n * (t + 1) / T)};
+  }
+
+  template <bool Sample>
+  void threads_begin(ContactSample* cs) {
+    const int T = threads_;
+    const std::size_t n = static_cast<std::size_t>(s_.n_total());
+    if (buf_.size() != static_cast<std::size_t>(T) * 3 * n) buf_.assign(static_cast<std::size_t>(T) * 3 * n, 0.0);
+    thread_w_.assign(2 * static_cast<std::size_t>(T), 0.0);
+    if constexpr (Sample) {
+      thread_cs_.assign(static_cast<std::size_t>(T), *cs);
+      thread_pdf_.assign(static_cast<std::size_t>(T), cs->pdf ? *cs->pdf : LogHistogram{});
+      for (int t = 0; t < T; ++t) {
+        thread_cs_[t].reset();
+        thread_pdf_[t].counts.assign(thread_pdf_[t].counts.size(), 0);
+        thread_pdf_[t].below = thread_pdf_[t].above = thread_pdf_[t].total = 0;
+        thread_cs_[t].pdf = cs->pdf ? &thread_pdf_[t] : nullptr;
+      }
+    }
+  }
+
+  // Thread t's share of the pair list into its own buffer (inside a parallel region).
+  template <bool Sample>
+  void thread_forces(int t) {
+    const int T = threads_;
+    const std::size_t n = static_cast<std::size_t>(s_.n_total()), np = s_.pairs.size();
+    double* bx = buf_.data() + static_cast<std::size_t>(t) * 3 * n;  // zero: thread_reduce cleared it
+    double* by = bx + n;
+    double* bt = by + n;
+    const std::size_t k0 = np * static_cast<std::size_t>(t) / T, k1 = np * static_cast<std::size_t>(t + 1) / T;
+    double twxx = 0, twyy = 0;
+    accumulate_range<Sample>(k0, k1, bx, by, bt, twxx, twyy, Sample ? &thread_cs_[t] : nullptr);
+    thread_w_[2 * t] = twxx;
+    thread_w_[2 * t + 1] = twyy;
+  }
+
+  // F of disks [a0, a1) = external + the threads' buffers in thread order; the entries read
+  // are cleared for the next evaluation (so no thread has to clear its whole buffer).
+  void thread_reduce(int a0, int a1) {
+    RunState& s = s_;
+    const int T = threads_;
+    const std::size_t n = static_cast<std::size_t>(s.n_total());
+    for (int a = a0; a < a1; ++a) {
+      double sx = s.fx_ext.empty() ? 0.0 : s.fx_ext[a], sy = s.fy_ext.empty() ? 0.0 : s.fy_ext[a], st = 0;
+      for (int q = 0; q < T; ++q) {
+        double* b = buf_.data() + static_cast<std::size_t>(q) * 3 * n;
+        sx += b[a];
+        sy += b[n + a];
+        st += b[2 * n + a];
+        b[a] = b[n + a] = b[2 * n + a] = 0;
+      }
+      s.fx[a] = sx;
+      s.fy[a] = sy;
+      if constexpr (frictional) s.torque[a] = st;
+    }
+  }
+
+  template <bool Sample>
+  void threads_end(ContactSample* cs, double& wxx, double& wyy) {
+    const int T = threads_;
+    for (int t = 0; t < T; ++t) {
+      wxx += thread_w_[2 * t];
+      wyy += thread_w_[2 * t + 1];
+    }
+    if constexpr (Sample) {
+      for (int t = 0; t < T; ++t) {
+        const ContactSample& c = thread_cs_[t];
+        cs->w_xy += c.w_xy;
+        cs->w_yx += c.w_yx;
+        cs->n_contacts += c.n_contacts;
+        cs->n_sliding += c.n_sliding;
+        cs->z_sum += c.z_sum;
+        cs->slip_sum += c.slip_sum;
+        cs->slip2_sum += c.slip2_sum;
+        cs->n_slip += c.n_slip;
+        cs->m_un2_sum += c.m_un2_sum;
+        if (cs->pdf) {
+          for (std::size_t b = 0; b < cs->pdf->counts.size(); ++b) cs->pdf->counts[b] += thread_pdf_[t].counts[b];
+          cs->pdf->below += thread_pdf_[t].below;
+          cs->pdf->above += thread_pdf_[t].above;
+          cs->pdf->total += thread_pdf_[t].total;
+        }
+      }
     }
   }
 
@@ -718,6 +863,7 @@ class Simulation {
   int threads_ = 1;                // OpenMP threads of the force loop (1: serial)
   std::vector<double> buf_;        // per-thread force buffers (threads > 1): scratch
   std::vector<double> thread_w_;
+  std::vector<double> thread_max_, thread_k_;  // per-thread drift maxima and kinetic sums
   std::vector<ContactSample> thread_cs_;
   std::vector<LogHistogram> thread_pdf_;
 };
