@@ -337,8 +337,11 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
   constexpr int min_disks_per_run_for_threads = 2000;
   const int threads = s.n_free >= min_disks_per_run_for_threads ? sc.run.threads : 1;
   Simulation<Law, DriveT> sim(s, law, drive, small.zeta, sc.run.skin, threads);
-  // Spatial re-sorting (Simulation::set_sort_every) is off: on the bench scene it changed the
-  // step rate by less than the noise up to N = 10⁴ (docs/performance.md).
+  // Spatial re-sorting into cell order at every 10th list rebuild (and at the first): with
+  // threads each core then touches about its own half of the disks (N = 10⁴, 2 threads: 2.5 →
+  // 3.5–4.7·10⁷ particle-steps/s, docs/performance.md); serially it is neutral to +10 %.
+  constexpr int sort_every_rebuilds = 10;
+  sim.set_sort_every(sort_every_rebuilds);
   sim.initialize();
 
   auto report = [&](const char* phase, double strain, double target, std::int64_t steps, double secs) {
