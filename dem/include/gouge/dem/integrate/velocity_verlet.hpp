@@ -164,6 +164,7 @@ class Simulation {
       half_kick_range(a0, f1);
       thread_max_[t] = drift_range(a0, a1, u);
       if constexpr (damped || Sample) predict_range(a0, a1);
+      clear_forces_range(a0, a1);  // F(t) of these disks is no longer needed
 #pragma omp barrier
 #pragma omp single
       {
@@ -270,6 +271,16 @@ class Simulation {
       px[a] = vx[a] + hdt * fx[a] * im[a];
       py[a] = vy[a] + hdt * fy[a] * im[a];
     }
+  }
+
+  // F = the constant body force (or 0), τ = 0 on disks [a0, a1): the start of the pair sums
+  void clear_forces_range(int a0, int a1) {
+    RunState& s = s_;
+    for (int a = a0; a < a1; ++a) {
+      s.fx[a] = s.fx_ext.empty() ? 0.0 : s.fx_ext[a];
+      s.fy[a] = s.fy_ext.empty() ? 0.0 : s.fy_ext[a];
+    }
+    if constexpr (frictional) std::fill(s.torque.begin() + a0, s.torque.begin() + a1, 0.0);
   }
 
   // surface speeds ω r, once per disk instead of once per pair side (frictional laws)
@@ -482,15 +493,8 @@ class Simulation {
     const std::size_t np = s.pairs.size();
     const std::size_t n = static_cast<std::size_t>(s.n_total());
     double wxx = 0, wyy = 0;
+    clear_forces_range(0, static_cast<int>(n));
     if (threads_ <= 1) {
-      if (s.fx_ext.empty()) {
-        std::fill(s.fx.begin(), s.fx.end(), 0.0);
-        std::fill(s.fy.begin(), s.fy.end(), 0.0);
-      } else {
-        std::copy(s.fx_ext.begin(), s.fx_ext.end(), s.fx.begin());
-        std::copy(s.fy_ext.begin(), s.fy_ext.end(), s.fy.begin());
-      }
-      if constexpr (frictional) std::fill(s.torque.begin(), s.torque.end(), 0.0);
       accumulate_range<Sample>(0, np, s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, cs);
     } else {
 #if defined(GOUGE_HAVE_OPENMP)
@@ -528,6 +532,7 @@ class Simulation {
     const std::size_t n = static_cast<std::size_t>(s_.n_total());
     if (buf_.size() != static_cast<std::size_t>(T) * 3 * n) buf_.assign(static_cast<std::size_t>(T) * 3 * n, 0.0);
     thread_w_.assign(2 * static_cast<std::size_t>(T), 0.0);
+    thread_lo_.assign(static_cast<std::size_t>(T), 0);
     if constexpr (Sample) {
       thread_cs_.assign(static_cast<std::size_t>(T), *cs);
       thread_pdf_.assign(static_cast<std::size_t>(T), cs->pdf ? *cs->pdf : LogHistogram{});
@@ -540,39 +545,42 @@ class Simulation {
     }
   }
 
-  // Thread t's share of the pair list into its own buffer (inside a parallel region).
+  // Thread t's share of the pair list (inside a parallel region): thread 0 adds straight into
+  // the state's force arrays (cleared before), thread t ≥ 1 into its own buffer. Pairs are
+  // (i, j > i) sorted by i, so thread t writes only to disks ≥ the first i of its share
+  // (thread_lo_[t]); thread_reduce adds only that part of each buffer.
   template <bool Sample>
   void thread_forces(int t) {
     const int T = threads_;
     const std::size_t n = static_cast<std::size_t>(s_.n_total()), np = s_.pairs.size();
-    double* bx = buf_.data() + static_cast<std::size_t>(t) * 3 * n;  // zero: thread_reduce cleared it
-    double* by = bx + n;
-    double* bt = by + n;
     const std::size_t k0 = np * static_cast<std::size_t>(t) / T, k1 = np * static_cast<std::size_t>(t + 1) / T;
+    thread_lo_[t] = k0 < np ? s_.pairs.i[k0] : static_cast<int>(n);
+    double* bx = t == 0 ? s_.fx.data() : buf_.data() + static_cast<std::size_t>(t) * 3 * n;  // buffers: cleared by thread_reduce
+    double* by = t == 0 ? s_.fy.data() : bx + n;
+    double* bt = t == 0 ? s_.torque.data() : by + n;
     double twxx = 0, twyy = 0;
     accumulate_range<Sample>(k0, k1, bx, by, bt, twxx, twyy, Sample ? &thread_cs_[t] : nullptr);
     thread_w_[2 * t] = twxx;
     thread_w_[2 * t + 1] = twyy;
   }
 
-  // F of disks [a0, a1) = external + the threads' buffers in thread order; the entries read
-  // are cleared for the next evaluation (so no thread has to clear its whole buffer).
+  // F of disks [a0, a1) += the buffers of threads 1, 2, … in thread order, over the part each
+  // thread wrote; the entries read are cleared for the next evaluation.
   void thread_reduce(int a0, int a1) {
     RunState& s = s_;
     const int T = threads_;
     const std::size_t n = static_cast<std::size_t>(s.n_total());
-    for (int a = a0; a < a1; ++a) {
-      double sx = s.fx_ext.empty() ? 0.0 : s.fx_ext[a], sy = s.fy_ext.empty() ? 0.0 : s.fy_ext[a], st = 0;
-      for (int q = 0; q < T; ++q) {
-        double* b = buf_.data() + static_cast<std::size_t>(q) * 3 * n;
-        sx += b[a];
-        sy += b[n + a];
-        st += b[2 * n + a];
+    double* __restrict fx = s.fx.data();
+    double* __restrict fy = s.fy.data();
+    double* __restrict tq = s.torque.data();
+    for (int q = 1; q < T; ++q) {
+      double* __restrict b = buf_.data() + static_cast<std::size_t>(q) * 3 * n;
+      for (int a = std::max(a0, thread_lo_[q]); a < a1; ++a) {
+        fx[a] += b[a];
+        fy[a] += b[n + a];
+        if constexpr (frictional) tq[a] += b[2 * n + a];
         b[a] = b[n + a] = b[2 * n + a] = 0;
       }
-      s.fx[a] = sx;
-      s.fy[a] = sy;
-      if constexpr (frictional) s.torque[a] = st;
     }
   }
 
@@ -864,6 +872,7 @@ class Simulation {
   std::vector<double> buf_;        // per-thread force buffers (threads > 1): scratch
   std::vector<double> thread_w_;
   std::vector<double> thread_max_, thread_k_;  // per-thread drift maxima and kinetic sums
+  std::vector<int> thread_lo_;                 // lowest disk index each thread's pairs write
   std::vector<ContactSample> thread_cs_;
   std::vector<LogHistogram> thread_pdf_;
 };
