@@ -12,9 +12,9 @@ namespace {
 inline double wrap_dx(double dx, double L) { return dx - L * std::nearbyint(dx / L); }
 
 void brute_force(std::vector<Candidate>& out, const std::vector<double>& x, const std::vector<double>& y,
-                 const std::vector<double>& r, const ImageGeometry& g, double skin, int n_free) {
+                 const std::vector<double>& r, const ImageGeometry& g, double skin, int n_free, int i0, int i1) {
   const int n = static_cast<int>(x.size());
-  for (int i = 0; i < n; ++i)
+  for (int i = i0; i < i1; ++i)
     for (int j = i + 1; j < n; ++j) {
       if (i >= n_free && j >= n_free) continue;
       const double cut = r[i] + r[j] + skin;
@@ -31,10 +31,10 @@ void brute_force(std::vector<Candidate>& out, const std::vector<double>& x, cons
 
 }  // namespace
 
-void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, const std::vector<double>& y,
-                     const std::vector<double>& r, const ImageGeometry& g, double skin, int n_free) {
-  out.clear();
+void build_cells(CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& r, const ImageGeometry& g, double skin) {
   const int n = static_cast<int>(x.size());
+  grid.brute_force = true;
   if (n == 0) return;
   const double r_max = *std::max_element(r.begin(), r.end());
   const double rc = 2.0 * r_max + skin;
@@ -47,31 +47,42 @@ void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, 
   const int ncx = static_cast<int>(std::floor(g.L_x / rc));
   const int ncy = std::max(1, static_cast<int>(std::floor((y1 - y0) / rc)));
   const bool cells_ok = g.periodic_y ? (ncx >= 4 && ncy >= 3) : (ncx >= 3);
-  if (!cells_ok) {
-    brute_force(out, x, y, r, g, skin, n_free);
+  if (!cells_ok) return;
+  grid.brute_force = false;
+  grid.ncx = ncx;
+  grid.ncy = ncy;
+  grid.y0 = y0;
+  grid.w = g.L_x / ncx;
+  grid.h = (y1 - y0) / ncy;
+  grid.cell_of.resize(n);
+  grid.start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+  grid.members.resize(n);
+  for (int a = 0; a < n; ++a) {
+    const int cx = std::clamp(static_cast<int>(std::floor(x[a] / grid.w)), 0, ncx - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((y[a] - y0) / grid.h)), 0, ncy - 1);
+    grid.cell_of[a] = cy * ncx + cx;
+    ++grid.start[grid.cell_of[a] + 1];
+  }
+  for (int c = 0; c < ncx * ncy; ++c) grid.start[c + 1] += grid.start[c];
+  thread_local std::vector<int> fill;
+  fill.assign(grid.start.begin(), grid.start.end() - 1);
+  for (int a = 0; a < n; ++a) grid.members[fill[grid.cell_of[a]]++] = a;  // ascending a within a cell
+}
+
+void candidates_of_rows(std::vector<Candidate>& out, const CellGrid& grid, const std::vector<double>& x,
+                        const std::vector<double>& y, const std::vector<double>& r, const ImageGeometry& g,
+                        double skin, int n_free, int i0, int i1) {
+  out.clear();
+  if (grid.brute_force) {
+    brute_force(out, x, y, r, g, skin, n_free, i0, i1);
     return;
   }
-  const double w = g.L_x / ncx, h = (y1 - y0) / ncy;
-  thread_local std::vector<int> cell_of, start, members;
-  cell_of.resize(n);
-  start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
-  members.resize(n);
-  for (int a = 0; a < n; ++a) {
-    const int cx = std::clamp(static_cast<int>(std::floor(x[a] / w)), 0, ncx - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor((y[a] - y0) / h)), 0, ncy - 1);
-    cell_of[a] = cy * ncx + cx;
-    ++start[cell_of[a] + 1];
-  }
-  for (int c = 0; c < ncx * ncy; ++c) start[c + 1] += start[c];
-  {
-    thread_local std::vector<int> fill;
-    fill.assign(start.begin(), start.end() - 1);
-    for (int a = 0; a < n; ++a) members[fill[cell_of[a]]++] = a;  // ascending a within a cell
-  }
+  const int ncx = grid.ncx, ncy = grid.ncy;
+  const double w = grid.w;
   thread_local std::vector<Candidate> mine;
-  for (int i = 0; i < n; ++i) {
+  for (int i = i0; i < i1; ++i) {
     mine.clear();
-    const int cx = cell_of[i] % ncx, cy = cell_of[i] / ncx;
+    const int cx = grid.cell_of[i] % ncx, cy = grid.cell_of[i] / ncx;
     for (int dyc = -1; dyc <= 1; ++dyc) {
       int row = cy + dyc;
       int s = 0;
@@ -91,8 +102,8 @@ void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, 
       for (int k = k0; k < k0 + nk; ++k) {
         const int col = ((k % ncx) + ncx) % ncx;
         const int c = row * ncx + col;
-        for (int m = start[c]; m < start[c + 1]; ++m) {
-          const int j = members[m];
+        for (int m = grid.start[c]; m < grid.start[c + 1]; ++m) {
+          const int j = grid.members[m];
           if (j <= i) continue;
           if (i >= n_free && j >= n_free) continue;
           const double cut = r[i] + r[j] + skin;
@@ -105,6 +116,13 @@ void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, 
     std::sort(mine.begin(), mine.end(), [](const Candidate& a, const Candidate& b) { return a.j < b.j; });
     out.insert(out.end(), mine.begin(), mine.end());
   }
+}
+
+void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>& r, const ImageGeometry& g, double skin, int n_free) {
+  thread_local CellGrid grid;
+  build_cells(grid, x, y, r, g, skin);
+  candidates_of_rows(out, grid, x, y, r, g, skin, n_free, 0, static_cast<int>(x.size()));
 }
 
 }  // namespace gouge::dem

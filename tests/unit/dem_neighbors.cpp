@@ -84,6 +84,19 @@ TEST_CASE("Verlet list equals the brute-force pair set (random configurations)",
     for (std::size_t k = 1; k < list.size(); ++k)
       CHECK(std::make_pair(list.i[k - 1], list.j[k - 1]) < std::make_pair(list.i[k], list.j[k]));
     CHECK(list.first.back() == static_cast<int>(list.size()));
+    // the threads' split of the search: row ranges concatenate to the whole search
+    std::vector<Candidate> whole, part, joined;
+    find_candidates(whole, x, y, r, g, skin, n_free);
+    CellGrid grid;
+    build_cells(grid, x, y, r, g, skin);
+    const int cuts[] = {0, n / 3, n / 3, n - 1, n};
+    for (int q = 0; q + 1 < 5; ++q) {
+      candidates_of_rows(part, grid, x, y, r, g, skin, n_free, cuts[q], cuts[q + 1]);
+      joined.insert(joined.end(), part.begin(), part.end());
+    }
+    REQUIRE(joined.size() == whole.size());
+    for (std::size_t k = 0; k < whole.size(); ++k)
+      CHECK((joined[k].i == whole[k].i && joined[k].j == whole[k].j && joined[k].image == whole[k].image));
   }
 }
 

@@ -76,6 +76,7 @@ class Simulation {
     if (s_.disp_x.size() != n) { s_.disp_x.assign(n, 0); s_.disp_y.assign(n, 0); }
     vpx_.assign(n, 0);
     vpy_.assign(n, 0);
+    wr_.assign(n, 0);
   }
 
   RunState& state() { return s_; }
@@ -154,6 +155,7 @@ class Simulation {
     threads_begin<Sample>(sample);
     thread_max_.assign(static_cast<std::size_t>(T), 0.0);
     thread_k_.assign(2 * static_cast<std::size_t>(T), 0.0);
+    thread_cand_.resize(static_cast<std::size_t>(T));
     clock::time_point t1, t2;
     AffineFlow u1;
 #pragma omp parallel num_threads(T)
@@ -165,20 +167,34 @@ class Simulation {
       thread_max_[t] = drift_range(a0, a1, u);
       if constexpr (damped || Sample) predict_range(a0, a1);
       clear_forces_range(a0, a1);  // F(t) of these disks is no longer needed
+      surface_speeds(a0, a1);      // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
 #pragma omp barrier
 #pragma omp single
       {
         drive_.after_drift(s, dt, r_cut_);
         t1 = clock::now();
         const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
-        if (s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_) rebuild();
+        need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
+        if (need_rebuild_) rebuild_begin();
+      }  // implicit barrier
+      if (need_rebuild_) {
+        // candidate search split over the threads; concatenated in thread order it is the
+        // serial search's output, so the list does not depend on the thread count
+        const auto [i0, i1] = thread_rows(t, n);
+        candidates_of_rows(thread_cand_[t], grid_, s.x, s.y, s.radius, drive_.geometry(s), skin_, s.n_free, i0, i1);
+#pragma omp barrier
+      }
+#pragma omp single
+      {
+        if (need_rebuild_) {
+          cand_.clear();
+          for (int q = 0; q < T; ++q) cand_.insert(cand_.end(), thread_cand_[q].begin(), thread_cand_[q].end());
+          rebuild_end(cand_);
+        }
         t2 = clock::now();
         if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
         u1 = drive_.flow(s);
-        if (wr_.size() != static_cast<std::size_t>(n)) wr_.resize(static_cast<std::size_t>(n));
       }  // implicit barrier
-      surface_speeds(a0, a1);
-#pragma omp barrier
       thread_forces<Sample>(t);
 #pragma omp barrier
       thread_reduce(a0, a1);
@@ -285,10 +301,8 @@ class Simulation {
 
   // surface speeds ω r, once per disk instead of once per pair side (frictional laws)
   void surface_speeds(int a0, int a1) {
-    if constexpr (frictional) {
-      wr_.resize(static_cast<std::size_t>(s_.n_total()));
+    if constexpr (frictional)
       for (int a = a0; a < a1; ++a) wr_[a] = s_.omega[a] * s_.radius[a];
-    }
   }
 
   // kinetic stress sums Σ m (v_x − u(y))², Σ m v_y² of free disks [a0, a1)
@@ -329,8 +343,22 @@ class Simulation {
   std::int64_t sorts() const { return sorts_; }
 
   void rebuild() {
+    rebuild_begin();
+    candidates_of_rows(cand_, grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_, s_.n_free, 0,
+                       s_.n_total());
+    rebuild_end(cand_);
+  }
+
+  // A rebuild in three parts, so that threads can share the candidate search (the middle):
+  // wrap, re-sort when due and the cell list; then candidates_of_rows over ranges of disks;
+  // then the list with its history from the candidates in (i, j) order.
+  void rebuild_begin() {
     drive_.wrap(s_);
     if (sort_every_ > 0 && s_.rebuilds % sort_every_ == 0) sort_spatially();
+    build_cells(grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_);
+  }
+
+  void rebuild_end(const std::vector<Candidate>& cand) {
     const RunState& s = s_;
     auto eta_of = [this, &s](int i, int j) {
       if constexpr (!damped) return 0.0;
@@ -341,13 +369,14 @@ class Simulation {
     opt.skin = skin_;
     opt.frictional = frictional;
     opt.n_free = s_.n_free;
-    build_verlet_list(s_.pairs, s_.x, s_.y, s_.radius, drive_.geometry(s_), opt, eta_of);
+    attach_history(s_.pairs, cand, s_.n_total(), opt, eta_of);
     std::fill(s_.disp_x.begin(), s_.disp_x.end(), 0.0);
     std::fill(s_.disp_y.begin(), s_.disp_y.end(), 0.0);
     s_.affine_budget = 0;
     s_.rebuild_requested = false;
     ++s_.rebuilds;
   }
+
 
   // NaN / runaway-overlap guard (outside the force loop, every few steps). Throws
   // NumericalError naming the step and the particle(s).
@@ -873,6 +902,10 @@ class Simulation {
   std::vector<double> thread_w_;
   std::vector<double> thread_max_, thread_k_;  // per-thread drift maxima and kinetic sums
   std::vector<int> thread_lo_;                 // lowest disk index each thread's pairs write
+  CellGrid grid_;                              // cell list of the current rebuild: scratch
+  std::vector<Candidate> cand_;                // candidates of the current rebuild: scratch
+  std::vector<std::vector<Candidate>> thread_cand_;
+  bool need_rebuild_ = false;                  // decided by one thread, read by all
   std::vector<ContactSample> thread_cs_;
   std::vector<LogHistogram> thread_pdf_;
 };

@@ -53,14 +53,39 @@ struct Candidate {
 void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, const std::vector<double>& y,
                      const std::vector<double>& radius, const ImageGeometry& g, double skin, int n_free);
 
+// find_candidates in two halves, so that threads can share the second: the cell list of the
+// positions (serial, O(N)), then the candidates of disks i ∈ [i0, i1) in (i, j) order — the
+// ranges of consecutive calls concatenate to find_candidates' output.
+struct CellGrid {
+  bool brute_force = false;  // box too small for distinct stencil cells: all pairs
+  int ncx = 0, ncy = 0;
+  double w = 0, h = 0, y0 = 0;
+  std::vector<int> cell_of, start, members;
+};
+void build_cells(CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& radius, const ImageGeometry& g, double skin);
+void candidates_of_rows(std::vector<Candidate>& out, const CellGrid& grid, const std::vector<double>& x,
+                        const std::vector<double>& y, const std::vector<double>& radius, const ImageGeometry& g,
+                        double skin, int n_free, int i0, int i1);
+
+// Rebuilds `list` from the candidates of a build: η_n per pair, ξ carried over from the old list.
+template <class EtaOf>
+void attach_history(VerletList& list, const std::vector<Candidate>& cand, int n, const BuildOptions& opt,
+                    EtaOf&& eta_of);
+
 template <class EtaOf>
 void build_verlet_list(VerletList& list, const std::vector<double>& x, const std::vector<double>& y,
                        const std::vector<double>& radius, const ImageGeometry& g, const BuildOptions& opt,
                        EtaOf&& eta_of) {
   thread_local std::vector<Candidate> cand;
-  thread_local VerletList out;  // the previous list's buffers, reused (no allocation in steady state)
   find_candidates(cand, x, y, radius, g, opt.skin, opt.n_free);
-  const int n = static_cast<int>(x.size());
+  attach_history(list, cand, static_cast<int>(x.size()), opt, eta_of);
+}
+
+template <class EtaOf>
+void attach_history(VerletList& list, const std::vector<Candidate>& cand, int n, const BuildOptions& opt,
+                    EtaOf&& eta_of) {
+  thread_local VerletList out;  // the previous list's buffers, reused (no allocation in steady state)
   out.i.clear();
   out.j.clear();
   out.image.clear();
