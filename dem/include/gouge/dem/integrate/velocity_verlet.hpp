@@ -158,7 +158,7 @@ class Simulation {
     thread_cand_.resize(static_cast<std::size_t>(T));
     clock::time_point t1, t2;
     AffineFlow u1;
-#pragma omp parallel num_threads(T)
+#pragma omp parallel num_threads(T) proc_bind(spread)
     {
       const int t = omp_get_thread_num();
       const auto [a0, a1] = thread_rows(t, n);
@@ -175,7 +175,13 @@ class Simulation {
         t1 = clock::now();
         const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
         need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
-        if (need_rebuild_) rebuild_begin();
+        if (need_rebuild_) {
+          rebuild_begin();
+        } else {
+          t2 = clock::now();
+          if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+          u1 = drive_.flow(s);
+        }
       }  // implicit barrier
       if (need_rebuild_) {
         // candidate search split over the threads; concatenated in thread order it is the
@@ -183,18 +189,16 @@ class Simulation {
         const auto [i0, i1] = thread_rows(t, n);
         candidates_of_rows(thread_cand_[t], grid_, s.x, s.y, s.radius, drive_.geometry(s), skin_, s.n_free, i0, i1);
 #pragma omp barrier
-      }
 #pragma omp single
-      {
-        if (need_rebuild_) {
+        {
           cand_.clear();
           for (int q = 0; q < T; ++q) cand_.insert(cand_.end(), thread_cand_[q].begin(), thread_cand_[q].end());
           rebuild_end(cand_);
-        }
-        t2 = clock::now();
-        if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-        u1 = drive_.flow(s);
-      }  // implicit barrier
+          t2 = clock::now();
+          if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+          u1 = drive_.flow(s);
+        }  // implicit barrier
+      }
       thread_forces<Sample>(t);
 #pragma omp barrier
       thread_reduce(a0, a1);
@@ -528,7 +532,7 @@ class Simulation {
     } else {
 #if defined(GOUGE_HAVE_OPENMP)
       threads_begin<Sample>(cs);
-#pragma omp parallel num_threads(threads_)
+#pragma omp parallel num_threads(threads_) proc_bind(spread)
       {
         const int t = omp_get_thread_num();
         thread_forces<Sample>(t);
