@@ -37,6 +37,15 @@ inline RunState random_gas(int n, double phi, std::mt19937_64& rng) {
   return make_state(x, y, r, L);
 }
 
+// Frictional damped disks stepped in a fixed periodic box with the bench scene's contact law
+// (Δ = 10⁻³, μ_p = 0.3, e = 0.5, dt = t_c/50 of two small disks) and skin 0.3.
+using GasSim = Simulation<FrictionalDamped, LeesEdwards>;
+inline GasSim gas_sim(RunState& s, int threads = 1) {
+  const double delta = 1e-3, m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
+  const auto cp = normal_contact_parameters(delta, 0.5, m, m);
+  return GasSim(s, make_law<FrictionalDamped>(delta, 0.3, 0.5, cp.t_c / 50), fixed_box(), cp.zeta, 0.3, threads);
+}
+
 // A sheared gas of 300 disks at φ = 0.55 with velocities uniform in [−1, 1] (fast: contact
 // onsets and fast pairs every step), γ̇ = 0.3.
 inline RunState dense_gas(std::uint64_t seed) {
@@ -66,10 +75,7 @@ inline double normal_spring_energy(const RunState& s, double k_n) {
   double e = 0;
   for (std::size_t k = 0; k < s.pairs.size(); ++k) {
     const int i = s.pairs.i[k], j = s.pairs.j[k];
-    const double sg = s.pairs.image[k];
-    double dx = s.x[i] - s.x[j] - sg * s.le_offset;
-    dx -= s.L_x * std::nearbyint(dx / s.L_x);
-    const double dy = s.y[i] - s.y[j] - sg * s.L_y;
+    const auto [dx, dy] = branch_vector(s.pairs, k, s.x, s.y, {s.L_x, s.L_y, s.le_offset, true});
     const double h = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
     if (h > 0) e += 0.5 * k_n * h * h;
   }

@@ -203,10 +203,7 @@ TEST_CASE("Verlet list stays complete between rebuilds under Lees-Edwards shear 
     PairSet from_list, from_brute;
     for (std::size_t k = 0; k < s.pairs.size(); ++k) {
       const int i = s.pairs.i[k], j = s.pairs.j[k];
-      const double sg = s.pairs.image[k];
-      double dx = s.x[i] - s.x[j] - sg * s.le_offset;
-      dx -= s.L_x * std::nearbyint(dx / s.L_x);
-      const double dy = s.y[i] - s.y[j] - sg * s.L_y;
+      const auto [dx, dy] = branch_vector(s.pairs, k, s.x, s.y, {s.L_x, s.L_y, s.le_offset, true});
       if (std::hypot(dx, dy) < r[i] + r[j]) from_list.insert({i, j, 0});
     }
     for (int i = 0; i < n; ++i)

@@ -6,7 +6,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <numbers>
 
 #include "dem_helpers.hpp"
 
@@ -27,12 +26,8 @@ TEST_CASE("pair kernel: (1+eps)^(-1/2) series within 0.28 eps^4 for |eps| <= its
 }
 
 TEST_CASE("pair kernel: vectorised plain steps and scalar sample steps give identical states", "[unit][dem]") {
-  using Sim = Simulation<FrictionalDamped, LeesEdwards>;
-  const double delta = 1e-3, m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
-  const auto cp = normal_contact_parameters(delta, 0.5, m, m);
-  const auto law = make_law<FrictionalDamped>(delta, 0.3, 0.5, cp.t_c / 50);
   RunState s1 = dense_gas(7), s2 = s1;
-  Sim plain(s1, law, fixed_box(), cp.zeta, 0.3), sampled(s2, law, fixed_box(), cp.zeta, 0.3);
+  GasSim plain = gas_sim(s1), sampled = gas_sim(s2);
   plain.initialize();
   sampled.initialize();
   ContactSample cs;

@@ -33,12 +33,8 @@ RunState sheared_gas(std::uint64_t seed) {
 
 TEST_CASE("re-sorting: same trajectory up to round-off, same pairs and springs, original order restored",
           "[unit][dem]") {
-  using Sim = Simulation<FrictionalDamped, LeesEdwards>;
-  const double delta = 1e-3, m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
-  const auto cp = normal_contact_parameters(delta, 0.5, m, m);
-  const auto law = make_law<FrictionalDamped>(delta, 0.3, 0.5, cp.t_c / 50);
   RunState a = sheared_gas(11), b = a;
-  Sim sa(a, law, fixed_box(), cp.zeta, 0.3), sb(b, law, fixed_box(), cp.zeta, 0.3);
+  GasSim sa = gas_sim(a), sb = gas_sim(b);
   sb.set_sort_every(1);  // re-sort at every rebuild
   sa.initialize();
   sb.initialize();

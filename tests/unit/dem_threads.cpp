@@ -13,21 +13,10 @@ using namespace gouge::dem;
 using namespace gouge::dem::testing;
 
 #if defined(GOUGE_HAVE_OPENMP)
-namespace {
-
-using Sim = Simulation<FrictionalDamped, LeesEdwards>;
-
-Sim make_sim(RunState& s, int threads) {
-  const double delta = 1e-3, m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
-  const auto cp = normal_contact_parameters(delta, 0.5, m, m);
-  return Sim(s, make_law<FrictionalDamped>(delta, 0.3, 0.5, cp.t_c / 50), fixed_box(), cp.zeta, 0.3, threads);
-}
-
-}  // namespace
 
 TEST_CASE("threads: forces equal the serial ones up to summation order; deterministic per count", "[unit][dem]") {
   RunState s1 = dense_gas(3), s2 = s1, s3 = s1, s4 = s1;
-  Sim a = make_sim(s1, 1), b = make_sim(s2, 2), c = make_sim(s3, 2), d = make_sim(s4, 2);
+  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2), c = gas_sim(s3, 2), d = gas_sim(s4, 2);
   a.initialize();
   b.initialize();
   c.initialize();

@@ -77,10 +77,8 @@ TEST_CASE("energy conservation at e = 1, mu_p = 0: error shrinks as dt^2", "[val
 
 TEST_CASE("momentum conservation in a periodic box, frictional damped contacts", "[validation][dem]") {
   RunState s = gas(100, 0.5, 5);
-  const double delta = 1e-3, m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
-  const auto cp = normal_contact_parameters(delta, 0.5, m, m);
-  Simulation<FrictionalDamped, LeesEdwards> sim(s, make_law<FrictionalDamped>(delta, 0.3, 0.5, cp.t_c / 50),
-                                                 fixed_box(), cp.zeta, 0.3);
+  GasSim sim = gas_sim(s);
+  const double m = std::numbers::pi * std::pow(0.5 / 1.2, 2);  // a small disk's mass
   sim.initialize();
   double scale = 0;
   for (int a = 0; a < s.n_free; ++a) scale += s.mass[a] * std::hypot(s.vx[a], s.vy[a]);

@@ -395,10 +395,7 @@ class Simulation {
     const ImageGeometry g = drive_.geometry(s);
     for (std::size_t k = 0; k < s.pairs.size(); ++k) {
       const int i = s.pairs.i[k], j = s.pairs.j[k];
-      const double sg = s.pairs.image[k];
-      double dx = s.x[i] - s.x[j] - sg * g.le_offset;
-      dx -= g.L_x * std::nearbyint(dx / g.L_x);
-      const double dy = s.y[i] - s.y[j] - sg * g.L_y;
+      const auto [dx, dy] = branch_vector(s.pairs, k, s.x, s.y, g);
       const double R = s.radius[i] + s.radius[j];
       const double h = R - std::sqrt(dx * dx + dy * dy);
       if (h > max_overlap_ratio * R)

@@ -8,6 +8,7 @@
 // Build cost O(N): cells of side ≥ 2 r_max + skin, a 3×3 stencil, and for rows across the
 // Lees–Edwards boundary the 4 cells the shifted images can fall into. Boxes too small for
 // distinct stencil cells fall back to the O(N²) all-pairs search (same result).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -29,6 +30,20 @@ struct VerletList {
   std::vector<std::int32_t> first;    // CSR: pairs of particle a are [first[a], first[a+1])
   std::size_t size() const { return i.size(); }
 };
+
+// Branch vector d = r_i − r_j′ of listed pair k (j′ the listed image of j, nearest copy in x),
+// outside the force loop (guards, diagnostics, tests).
+struct Branch {
+  double dx, dy;
+};
+inline Branch branch_vector(const VerletList& list, std::size_t k, const std::vector<double>& x,
+                            const std::vector<double>& y, const ImageGeometry& g) {
+  const int i = list.i[k], j = list.j[k];
+  const double sg = list.image[k];
+  double dx = x[i] - x[j] - sg * g.le_offset;
+  dx -= g.L_x * std::nearbyint(dx / g.L_x);
+  return {dx, y[i] - y[j] - sg * g.L_y};
+}
 
 struct BuildOptions {
   double skin = 0.3;                  // [D̄]
