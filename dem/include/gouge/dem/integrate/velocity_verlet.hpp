@@ -232,6 +232,87 @@ class Simulation {
   }
 #endif
 
+  // Spatial re-sorting: every `every`-th list rebuild (0: never, the default) the free disks are
+  // permuted into cell order (rows of cells of side ≈ r_cut, row-major), so the disks a pair
+  // loop touches lie close in memory. Deterministic (a stable counting sort of the state).
+  // RunState::id records the original index; restore_order() undoes the permutation.
+  void set_sort_every(int every) { sort_every_ = every; }
+  std::int64_t sorts() const { return sorts_; }
+
+  void rebuild() {
+    rebuild_begin();
+    candidates_of_rows(cand_, grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_, s_.n_free, 0,
+                       s_.n_total());
+    rebuild_end(cand_);
+  }
+
+  // A rebuild in three parts, so that threads can share the candidate search (the middle):
+  // wrap, re-sort when due and the cell list; then candidates_of_rows over ranges of disks;
+  // then the list with its history from the candidates in (i, j) order.
+  void rebuild_begin() {
+    drive_.wrap(s_);
+    if (sort_every_ > 0 && s_.rebuilds % sort_every_ == 0) sort_spatially();
+    build_cells(grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_);
+  }
+
+  void rebuild_end(const std::vector<Candidate>& cand) {
+    const RunState& s = s_;
+    auto eta_of = [this, &s](int i, int j) {
+      if constexpr (!damped) return 0.0;
+      const double m = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
+      return eta_n_of(zeta_, law_.k_n, m);
+    };
+    BuildOptions opt;
+    opt.skin = skin_;
+    opt.frictional = frictional;
+    opt.n_free = s_.n_free;
+    attach_history(s_.pairs, cand, s_.n_total(), opt, eta_of);
+    std::fill(s_.disp_x.begin(), s_.disp_x.end(), 0.0);
+    std::fill(s_.disp_y.begin(), s_.disp_y.end(), 0.0);
+    s_.affine_budget = 0;
+    s_.rebuild_requested = false;
+    ++s_.rebuilds;
+  }
+
+  // NaN / runaway-overlap guard (outside the force loop, every few steps). Throws
+  // NumericalError naming the step and the particle(s).
+  void check_guard(double max_overlap_ratio = 0.2) const {
+    const RunState& s = s_;
+    for (int a = 0; a < s.n_total(); ++a)
+      if (!std::isfinite(s.x[a]) || !std::isfinite(s.y[a]) || !std::isfinite(s.vx[a]) || !std::isfinite(s.vy[a]) ||
+          !std::isfinite(s.omega[a]))
+        throw NumericalError(fmt::format("step {}: particle {} has a non-finite position or velocity "
+                                         "(x={}, y={}, vx={}, vy={}); dt too large or unstable drive?",
+                                         s.step, s.id.empty() ? a : s.id[a], s.x[a], s.y[a], s.vx[a], s.vy[a]));
+    const ImageGeometry g = drive_.geometry(s);
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      const int i = s.pairs.i[k], j = s.pairs.j[k];
+      const auto [dx, dy] = branch_vector(s.pairs, k, s.x, s.y, g);
+      const double R = s.radius[i] + s.radius[j];
+      const double h = R - std::sqrt(dx * dx + dy * dy);
+      if (h > max_overlap_ratio * R)
+        throw NumericalError(fmt::format("step {}: runaway overlap h/(r_i+r_j) = {:.3g} > {} between particles "
+                                         "{} and {}; dt too large, Δ too large, or the drive blew up",
+                                         s.step, h / R, max_overlap_ratio, s.id.empty() ? i : s.id[i],
+                                         s.id.empty() ? j : s.id[j]));
+    }
+  }
+
+  // Contact virial Σ F_x d_x, Σ F_y d_y of the last evaluation (Lees–Edwards barostat).
+  double virial_xx() const { return w_xx_; }
+  double virial_yy() const { return w_yy_; }
+
+  // Puts every disk back at its original index (RunState::id), with the pair list and its
+  // springs re-indexed: the state then means what it would without re-sorting.
+  void restore_order() {
+    if (s_.id.empty()) return;
+    std::vector<int> order(static_cast<std::size_t>(s_.n_total()));
+    for (int a = 0; a < s_.n_total(); ++a) order[static_cast<std::size_t>(s_.id[a])] = a;
+    permute(order);
+    s_.id.clear();  // identity again
+  }
+
+ private:
   // ---- element-wise phases of a step on disks [a0, a1) (vectorisable, exact in any order) ----
   // v += dt/2 F/m, ω += dt/2 τ/I (free disks).
   void half_kick_range(int a0, int a1) {
@@ -339,88 +420,6 @@ class Simulation {
     s.strain += s.gammadot * dt;
   }
 
-  // Spatial re-sorting: every `every`-th list rebuild (0: never, the default) the free disks are
-  // permuted into cell order (rows of cells of side ≈ r_cut, row-major), so the disks a pair
-  // loop touches lie close in memory. Deterministic (a stable counting sort of the state).
-  // RunState::id records the original index; restore_order() undoes the permutation.
-  void set_sort_every(int every) { sort_every_ = every; }
-  std::int64_t sorts() const { return sorts_; }
-
-  void rebuild() {
-    rebuild_begin();
-    candidates_of_rows(cand_, grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_, s_.n_free, 0,
-                       s_.n_total());
-    rebuild_end(cand_);
-  }
-
-  // A rebuild in three parts, so that threads can share the candidate search (the middle):
-  // wrap, re-sort when due and the cell list; then candidates_of_rows over ranges of disks;
-  // then the list with its history from the candidates in (i, j) order.
-  void rebuild_begin() {
-    drive_.wrap(s_);
-    if (sort_every_ > 0 && s_.rebuilds % sort_every_ == 0) sort_spatially();
-    build_cells(grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_);
-  }
-
-  void rebuild_end(const std::vector<Candidate>& cand) {
-    const RunState& s = s_;
-    auto eta_of = [this, &s](int i, int j) {
-      if constexpr (!damped) return 0.0;
-      const double m = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
-      return eta_n_of(zeta_, law_.k_n, m);
-    };
-    BuildOptions opt;
-    opt.skin = skin_;
-    opt.frictional = frictional;
-    opt.n_free = s_.n_free;
-    attach_history(s_.pairs, cand, s_.n_total(), opt, eta_of);
-    std::fill(s_.disp_x.begin(), s_.disp_x.end(), 0.0);
-    std::fill(s_.disp_y.begin(), s_.disp_y.end(), 0.0);
-    s_.affine_budget = 0;
-    s_.rebuild_requested = false;
-    ++s_.rebuilds;
-  }
-
-
-  // NaN / runaway-overlap guard (outside the force loop, every few steps). Throws
-  // NumericalError naming the step and the particle(s).
-  void check_guard(double max_overlap_ratio = 0.2) const {
-    const RunState& s = s_;
-    for (int a = 0; a < s.n_total(); ++a)
-      if (!std::isfinite(s.x[a]) || !std::isfinite(s.y[a]) || !std::isfinite(s.vx[a]) || !std::isfinite(s.vy[a]) ||
-          !std::isfinite(s.omega[a]))
-        throw NumericalError(fmt::format("step {}: particle {} has a non-finite position or velocity "
-                                         "(x={}, y={}, vx={}, vy={}); dt too large or unstable drive?",
-                                         s.step, s.id.empty() ? a : s.id[a], s.x[a], s.y[a], s.vx[a], s.vy[a]));
-    const ImageGeometry g = drive_.geometry(s);
-    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-      const int i = s.pairs.i[k], j = s.pairs.j[k];
-      const auto [dx, dy] = branch_vector(s.pairs, k, s.x, s.y, g);
-      const double R = s.radius[i] + s.radius[j];
-      const double h = R - std::sqrt(dx * dx + dy * dy);
-      if (h > max_overlap_ratio * R)
-        throw NumericalError(fmt::format("step {}: runaway overlap h/(r_i+r_j) = {:.3g} > {} between particles "
-                                         "{} and {}; dt too large, Δ too large, or the drive blew up",
-                                         s.step, h / R, max_overlap_ratio, s.id.empty() ? i : s.id[i],
-                                         s.id.empty() ? j : s.id[j]));
-    }
-  }
-
-  // Contact virial Σ F_x d_x, Σ F_y d_y of the last evaluation (Lees–Edwards barostat).
-  double virial_xx() const { return w_xx_; }
-  double virial_yy() const { return w_yy_; }
-
-  // Puts every disk back at its original index (RunState::id), with the pair list and its
-  // springs re-indexed: the state then means what it would without re-sorting.
-  void restore_order() {
-    if (s_.id.empty()) return;
-    std::vector<int> order(static_cast<std::size_t>(s_.n_total()));
-    for (int a = 0; a < s_.n_total(); ++a) order[static_cast<std::size_t>(s_.id[a])] = a;
-    permute(order);
-    s_.id.clear();  // identity again
-  }
-
- private:
   // Cell order of the free disks (walls keep their indices at the end).
   void sort_spatially() {
     const int n = s_.n_free;
@@ -549,8 +548,8 @@ class Simulation {
   }
 
   // ---- threads (threads_ > 1): deterministic for a given thread count: a fixed static split
-  // of the pair list, one force buffer and one sample accumulator per thread, reduced in thread
-  // order; element-wise loops split into fixed contiguous ranges.
+  // of the pair list, a force buffer for each thread but the first and a sample accumulator per
+  // thread, reduced in thread order; element-wise loops split into fixed contiguous ranges.
   std::pair<int, int> thread_rows(int t, int n) const {
     const auto T = static_cast<std::int64_t>(threads_);
     return {static_cast<int>(n * t / T), static_cast<int>(n * (t + 1) / T)};
@@ -765,8 +764,8 @@ class Simulation {
     return p;
   }
 
-  // The force loop over pairs [k0, k1), accumulating into fx, fy, tq (serial: the state's
-  // arrays; threaded: one buffer per thread).
+  // The force loop over pairs [k0, k1), accumulating into fx, fy, tq (the state's arrays, or a
+  // thread's buffer).
   // Plain steps on targets with vector gathers (AVX2, AVX-512: GOUGE_NATIVE builds on such
   // CPUs): blocks of pairs, the arithmetic vectorised over a block (gathers of the disk data,
   // branch-free), the per-pair forces then added to the disks in pair order by a scalar loop —
