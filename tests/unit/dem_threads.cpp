@@ -52,4 +52,27 @@ TEST_CASE("threads: forces equal the serial ones up to summation order; determin
   CHECK(s2.pairs.xi == s4.pairs.xi);
   CHECK(hb.total > 0);
 }
+TEST_CASE("threads: rebuilds that wrap disks across the sheared boundary keep the forces of the serial step",
+          "[unit][dem]") {
+  // Lees–Edwards wrapping shifts a disk's v_x by γ̇ L_y; the threaded step predicts the dashpot
+  // velocities before it knows whether the list is rebuilt, so the prediction must follow.
+  RunState s1 = dense_gas(5), s2 = s1;
+  s1.gammadot = s2.gammadot = 1.0;  // shear velocity across the box ≈ 20: a wrong prediction is obvious
+  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2);
+  a.initialize();
+  b.initialize();
+  double fmax = 0, worst = 0;
+  const std::int64_t r0 = s1.rebuilds;
+  for (int step = 0; step < 600; ++step) {
+    a.step<false>();
+    b.step<false>();
+    for (int k = 0; k < s1.n_free; ++k) {
+      fmax = std::max(fmax, std::abs(s1.fx[k]));
+      worst = std::max({worst, std::abs(s1.fx[k] - s2.fx[k]), std::abs(s1.fy[k] - s2.fy[k])});
+    }
+  }
+  CHECK(s1.rebuilds - r0 >= 3);  // several rebuilds, with disks wrapped at them
+  CHECK(s1.rebuilds == s2.rebuilds);
+  CHECK(worst <= 1e-8 * fmax);  // round-off grown over 600 steps, not a γ̇ L_y velocity error
+}
 #endif

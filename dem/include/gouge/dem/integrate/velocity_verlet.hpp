@@ -176,7 +176,7 @@ class Simulation {
         const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
         need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
         if (need_rebuild_) {
-          rebuild_begin();
+          rebuild_begin(damped || Sample);
         } else {
           t2 = clock::now();
           if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
@@ -249,8 +249,15 @@ class Simulation {
   // A rebuild in three parts, so that threads can share the candidate search (the middle):
   // wrap, re-sort when due and the cell list; then candidates_of_rows over ranges of disks;
   // then the list with its history from the candidates in (i, j) order.
-  void rebuild_begin() {
+  // `predicted`: the predicted velocities of this step exist already (threaded step); wrapping
+  // a disk across the Lees–Edwards boundary shifts its v_x by γ̇ L_y, and its prediction by the
+  // same (tests/unit/dem_threads.cpp).
+  void rebuild_begin(bool predicted = false) {
+    const bool shift_prediction = DriveT::periodic_y && predicted;
+    if (shift_prediction) wrap_vx_ = s_.vx;
     drive_.wrap(s_);
+    if (shift_prediction)
+      for (int a = 0; a < s_.n_total(); ++a) vpx_[a] += s_.vx[a] - wrap_vx_[a];
     if (sort_every_ > 0 && s_.rebuilds % sort_every_ == 0) sort_spatially();
     build_cells(grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_);
   }
@@ -906,6 +913,7 @@ class Simulation {
   std::vector<Candidate> cand_;                // candidates of the current rebuild: scratch
   std::vector<std::vector<Candidate>> thread_cand_;
   bool need_rebuild_ = false;                  // decided by one thread, read by all
+  std::vector<double> wrap_vx_;                // v_x before a wrap (threaded rebuilds): scratch
   std::vector<ContactSample> thread_cs_;
   std::vector<LogHistogram> thread_pdf_;
 };
