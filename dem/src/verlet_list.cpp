@@ -51,15 +51,14 @@ void build_cells(CellGrid& grid, const std::vector<double>& x, const std::vector
   grid.brute_force = false;
   grid.ncx = ncx;
   grid.ncy = ncy;
-  grid.y0 = y0;
   grid.w = g.L_x / ncx;
-  grid.h = (y1 - y0) / ncy;
+  const double h = (y1 - y0) / ncy;
   grid.cell_of.resize(n);
   grid.start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
   grid.members.resize(n);
   for (int a = 0; a < n; ++a) {
     const int cx = std::clamp(static_cast<int>(std::floor(x[a] / grid.w)), 0, ncx - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor((y[a] - y0) / grid.h)), 0, ncy - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((y[a] - y0) / h)), 0, ncy - 1);
     grid.cell_of[a] = cy * ncx + cx;
     ++grid.start[grid.cell_of[a] + 1];
   }

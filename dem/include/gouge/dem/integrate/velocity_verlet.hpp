@@ -753,8 +753,14 @@ class Simulation {
     if constexpr (Vector) p.rare = p.touching & rare;
     double xi_k = 0;
     if constexpr (frictional) xi_k = in.xi[k];
+    [[maybe_unused]] const double xi_before = xi_k;
     const ContactForce cf = law_(ps, xi_k);
-    if constexpr (frictional) in.xi[k] = p.touching ? xi_k : 0.0;  // contact lost: the spring is released
+    if constexpr (frictional) {
+      // contact lost: the spring is released; a rare pair keeps the spring before the step for
+      // the scalar redo
+      if constexpr (Vector) in.xi[k] = p.rare ? xi_before : p.touching ? xi_k : 0.0;
+      else in.xi[k] = p.touching ? xi_k : 0.0;
+    }
     p.sliding = cf.sliding;
     p.f_n = cf.f_n;
     p.f_t = cf.f_t;
@@ -795,7 +801,7 @@ class Simulation {
     double lwxx = 0, lwyy = 0;  // local: kept in registers
     if constexpr (!Sample && vector_pair_loop) {
       constexpr std::size_t B = 64;
-      alignas(64) double bFx[B], bFy[B], bFt[B], bWx[B], bWy[B], bXi[B];
+      alignas(64) double bFx[B], bFy[B], bFt[B], bWx[B], bWy[B];
       alignas(64) int bRare[B], bTouch[B], touching[B];
       for (std::size_t kb = k0; kb < k1; kb += B) {
         const std::size_t nb = std::min(B, k1 - kb);
@@ -803,7 +809,6 @@ class Simulation {
 #pragma omp simd reduction(+ : n_rare)
         for (std::size_t q = 0; q < nb; ++q) {
           const std::size_t k = kb + q;
-          if constexpr (frictional) bXi[q] = in.xi[k];  // the spring before this step, for a redo
           const PairResult p = pair_force<true>(in, k, pi[k], pj[k], false);
           bFx[q] = p.Fx;
           bFy[q] = p.Fy;
@@ -818,7 +823,6 @@ class Simulation {
           for (std::size_t q = 0; q < nb; ++q) {
             if (!bRare[q]) continue;
             const std::size_t k = kb + q;
-            if constexpr (frictional) in.xi[k] = bXi[q];
             const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
             bFx[q] = p.Fx;
             bFy[q] = p.Fy;

@@ -74,7 +74,7 @@ void find_candidates(std::vector<Candidate>& out, const std::vector<double>& x, 
 struct CellGrid {
   bool brute_force = false;  // box too small for distinct stencil cells: all pairs
   int ncx = 0, ncy = 0;
-  double w = 0, h = 0, y0 = 0;
+  double w = 0;              // cell width in x (the LE shift of a row is counted in cells)
   std::vector<int> cell_of, start, members;
 };
 void build_cells(CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y,
