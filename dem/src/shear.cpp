@@ -432,10 +432,13 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
   {
     const std::int64_t steps = static_cast<std::int64_t>(std::ceil(sc.run.strain_transient / (I * dt)));
     const auto t0 = clock_type::now();
-    for (std::int64_t k = 0; k < steps; ++k) {
-      sim.template step<false>();
-      if ((k + 1) % guard_every == 0) guard();
-      if ((k + 1) % 2000 == 0) report("transient", s.strain, sc.run.strain_transient, k + 1, seconds_since(t0));
+    // in runs of plain steps up to the next guard (one parallel region each with threads)
+    for (std::int64_t k = 0; k < steps;) {
+      const std::int64_t chunk = std::min<std::int64_t>(guard_every - k % guard_every, steps - k);
+      sim.advance(chunk);
+      k += chunk;
+      if (k % guard_every == 0) guard();
+      if (k % 2000 == 0) report("transient", s.strain, sc.run.strain_transient, k, seconds_since(t0));
     }
     report("transient", s.strain, sc.run.strain_transient, steps, seconds_since(t0));
     info.steps_transient = steps;
@@ -458,9 +461,12 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
     const auto t0 = clock_type::now();
     std::int64_t steps = 0;
     for (std::int64_t k = 0; k < n_samples; ++k) {
-      for (std::int64_t q = 0; q + 1 < per; ++q) {
-        sim.template step<false>();
-        if (++steps % guard_every == 0) guard();
+      for (std::int64_t left = per - 1; left > 0;) {
+        const std::int64_t chunk = std::min<std::int64_t>(guard_every - steps % guard_every, left);
+        sim.advance(chunk);
+        steps += chunk;
+        left -= chunk;
+        if (steps % guard_every == 0) guard();
       }
       cs.reset();
       sim.template step<true>(&cs);

@@ -75,4 +75,31 @@ TEST_CASE("threads: rebuilds that wrap disks across the sheared boundary keep th
   CHECK(s1.rebuilds == s2.rebuilds);
   CHECK(worst <= 1e-8 * fmax);  // round-off grown over 600 steps, not a γ̇ L_y velocity error
 }
+TEST_CASE("threads: advance(k) is k plain steps, bit for bit, in one parallel region", "[unit][dem]") {
+  // Sheared and rebuilding (wraps across the sheared boundary included): the persistent region
+  // of advance() must do exactly what one region per step does, for 1 and 2 threads.
+  for (int threads : {1, 2}) {
+    RunState s1 = dense_gas(5), s2 = s1;
+    s1.gammadot = s2.gammadot = 1.0;
+    GasSim a = gas_sim(s1, threads), b = gas_sim(s2, threads);
+    a.initialize();
+    b.initialize();
+    const std::int64_t r0 = s1.rebuilds;
+    for (int q = 0; q < 300; ++q) a.step<false>();
+    b.advance(100);
+    b.advance(1);
+    b.advance(199);
+    CHECK(s1.rebuilds - r0 >= 2);
+    CHECK(s1.step == s2.step);
+    CHECK(s1.rebuilds == s2.rebuilds);
+    CHECK(s1.x == s2.x);
+    CHECK(s1.vx == s2.vx);
+    CHECK(s1.omega == s2.omega);
+    CHECK(s1.fx == s2.fx);
+    CHECK(s1.pairs.xi == s2.pairs.xi);
+    CHECK(s1.sigma_yy_last == s2.sigma_yy_last);
+    CHECK(a.timers().force > 0);
+    CHECK(b.timers().force > 0);
+  }
+}
 #endif

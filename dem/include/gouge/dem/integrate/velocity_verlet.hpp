@@ -28,6 +28,7 @@
 #include "gouge/dem/boundary/drive.hpp"
 #include "gouge/dem/contact/contact_law.hpp"
 #include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/integrate/spin_barrier.hpp"
 #include "gouge/dem/neighbors/verlet_list.hpp"
 #include "gouge/dem/observe/contact_sample.hpp"
 #include "gouge/dem/state.hpp"
@@ -101,7 +102,7 @@ class Simulation {
   void step(ContactSample* sample = nullptr) {
 #if defined(GOUGE_HAVE_OPENMP)
     if (threads_ > 1) {
-      step_threaded<Sample>(sample);
+      steps_threaded<Sample>(1, sample);
       return;
     }
 #endif
@@ -136,99 +137,120 @@ class Simulation {
     timers_.force += std::chrono::duration<double>(t3 - t2).count();
   }
 
+  // `count` plain steps: the same as calling step<false>() `count` times (bit-identical), but
+  // with threads one parallel region serves all of them (docs/performance.md, "Threads").
+  void advance(std::int64_t count) {
 #if defined(GOUGE_HAVE_OPENMP)
-  // The same step with threads_ threads in one parallel region: every element-wise phase on the
-  // thread's fixed range of disks (the kick, drift and predictor of a disk need only its own
-  // data, so they run without a barrier in between), the drive and the list rebuild by one
-  // thread, the pair list split as in compute_forces. Deterministic for a given thread count.
-  // Timers: "force" also holds the force reduction and the second kick.
+    if (threads_ > 1) {
+      steps_threaded<false>(count, nullptr);
+      return;
+    }
+#endif
+    for (std::int64_t q = 0; q < count; ++q) step<false>();
+  }
+
+#if defined(GOUGE_HAVE_OPENMP)
+  // `count` steps with threads_ threads in one parallel region (a sample step: count = 1).
+  // Every element-wise phase runs on the thread's fixed range of disks (the kick, drift and
+  // predictor of a disk need only its own data, so they run without a barrier in between); the
+  // drive, the serial part of a list rebuild and the end of a step on thread 0; the pair list
+  // split as in compute_forces. Five SpinBarrier waits per step (six more in a rebuilding one).
+  // Deterministic for a given thread count. Timers: "force" also holds the force reduction and
+  // the second kick.
   template <bool Sample>
-  void step_threaded(ContactSample* sample) {
+  void steps_threaded(std::int64_t count, ContactSample* sample) {
     using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
     RunState& s = s_;
     const double dt = law_.dt;
     const int n_free = s.n_free, n = s.n_total(), T = threads_;
-    drive_.begin_step(s, dt);
-    drive_.after_half_kick(s, dt);  // drive-controlled disks only: independent of the free disks' kick
-    const AffineFlow u = drive_.flow(s);
     threads_begin<Sample>(sample);
-    thread_max_.assign(static_cast<std::size_t>(T), 0.0);
-    thread_k_.assign(2 * static_cast<std::size_t>(T), 0.0);
-    thread_cand_.resize(static_cast<std::size_t>(T));
-    clock::time_point t1, t2;
-    AffineFlow u1;
+    SpinBarrier barrier(T);
+    clock::time_point t0, t1, t2;  // thread 0's
+    AffineFlow u, u1;              // written by thread 0, read by all after a barrier
 #pragma omp parallel num_threads(T) proc_bind(spread)
     {
       const int t = omp_get_thread_num();
+      ThreadSlot& mine = slots_[t];
       const auto [a0, a1] = thread_rows(t, n);
       const int f1 = std::min(a1, n_free);
-      half_kick_range(a0, f1);
-      thread_max_[t] = drift_range(a0, a1, u);
-      if constexpr (damped || Sample) predict_range(a0, a1);
-      clear_forces_range(a0, a1);  // F(t) of these disks is no longer needed
-      surface_speeds(a0, a1);      // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
-#pragma omp barrier
-#pragma omp single
-      {
-        drive_.after_drift(s, dt, r_cut_);
-        t1 = clock::now();
-        const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
-        need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
-        if (need_rebuild_) {
-          rebuild_begin(damped || Sample);
-        } else {
-          t2 = clock::now();
-          if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-          u1 = drive_.flow(s);
+      for (std::int64_t q = 0; q < count; ++q) {
+        if (t == 0) {
+          t0 = clock::now();
+          drive_.begin_step(s, dt);
+          drive_.after_half_kick(s, dt);  // drive-controlled disks only: independent of the free disks' kick
+          u = drive_.flow(s);
         }
-      }  // implicit barrier
-      if (need_rebuild_) {
-        // candidate search split over the threads; concatenated in thread order it is the
-        // serial search's output, so the list does not depend on the thread count
-        const auto [i0, i1] = thread_rows(t, n);
-        candidates_of_rows(thread_cand_[t], grid_, s.x, s.y, s.radius, drive_.geometry(s), skin_, s.n_free, i0, i1);
-#pragma omp barrier
-#pragma omp single
-        {
-          cand_.clear();
-          for (int q = 0; q < T; ++q) cand_.insert(cand_.end(), thread_cand_[q].begin(), thread_cand_[q].end());
-          rebuild_end(cand_);
-          t2 = clock::now();
-          if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-          u1 = drive_.flow(s);
-        }  // implicit barrier
+        barrier.arrive_and_wait();
+        half_kick_range(a0, f1);
+        mine.max_d2 = drift_range(a0, a1, u);
+        if constexpr (damped || Sample) predict_range(a0, a1);
+        clear_forces_range(a0, a1);  // F(t) of these disks is no longer needed
+        surface_speeds(a0, a1);      // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
+        barrier.arrive_and_wait();
+        if (t == 0) {
+          drive_.after_drift(s, dt, r_cut_);
+          t1 = clock::now();
+          double max_d2 = 0;
+          for (int q2 = 0; q2 < T; ++q2) max_d2 = std::max(max_d2, slots_[q2].max_d2);
+          need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
+          if (need_rebuild_) {
+            rebuild_begin(damped || Sample);
+          } else {
+            t2 = clock::now();
+            if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+            u1 = drive_.flow(s);
+          }
+        }
+        barrier.arrive_and_wait();
+        if (need_rebuild_) {
+          // candidate search split over the threads; concatenated in thread order it is the
+          // serial search's output, so the list does not depend on the thread count
+          candidates_of_rows(mine.cand, grid_, s.x, s.y, s.radius, drive_.geometry(s), skin_, s.n_free, a0, a1);
+          barrier.arrive_and_wait();
+          if (t == 0) {
+            cand_.clear();
+            for (int q2 = 0; q2 < T; ++q2) cand_.insert(cand_.end(), slots_[q2].cand.begin(), slots_[q2].cand.end());
+            rebuild_end(cand_);
+            t2 = clock::now();
+            if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+            u1 = drive_.flow(s);
+          }
+          barrier.arrive_and_wait();
+        }
+        thread_forces<Sample>(t);
+        barrier.arrive_and_wait();
+        thread_reduce(a0, a1);
+        half_kick_range(a0, f1);
+        if constexpr (DriveT::needs_virial) {
+          double kx = 0, ky = 0;
+          kinetic_range(a0, f1, u1, kx, ky);
+          mine.kxx = kx;
+          mine.kyy = ky;
+        }
+        barrier.arrive_and_wait();
+        if (t == 0) {
+          double wxx = 0, wyy = 0;
+          threads_end<Sample>(sample, wxx, wyy);
+          w_xx_ = wxx;
+          w_yy_ = wyy;
+          if constexpr (Sample) {
+            sample->w_xx = wxx;
+            sample->w_yy = wyy;
+          }
+          double kxx = 0, kyy = 0;
+          for (int q2 = 0; q2 < T; ++q2) {
+            kxx += slots_[q2].kxx;
+            kyy += slots_[q2].kyy;
+          }
+          const auto t3 = clock::now();
+          finish_step(kxx, kyy);
+          const auto t4 = clock::now();
+          timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
+          timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
+          timers_.force += std::chrono::duration<double>(t3 - t2).count();
+        }
       }
-      thread_forces<Sample>(t);
-#pragma omp barrier
-      thread_reduce(a0, a1);
-      half_kick_range(a0, f1);
-      if constexpr (DriveT::needs_virial) {
-        double kx = 0, ky = 0;  // local, stored once (no false sharing)
-        kinetic_range(a0, f1, u1, kx, ky);
-        thread_k_[2 * t] = kx;
-        thread_k_[2 * t + 1] = ky;
-      }
     }
-    double wxx = 0, wyy = 0;
-    threads_end<Sample>(sample, wxx, wyy);
-    w_xx_ = wxx;
-    w_yy_ = wyy;
-    if constexpr (Sample) {
-      sample->w_xx = wxx;
-      sample->w_yy = wyy;
-    }
-    double kxx = 0, kyy = 0;
-    for (int t = 0; t < T; ++t) {
-      kxx += thread_k_[2 * t];
-      kyy += thread_k_[2 * t + 1];
-    }
-    const auto t3 = clock::now();
-    finish_step(kxx, kyy);
-    const auto t4 = clock::now();
-    timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
-    timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
-    timers_.force += std::chrono::duration<double>(t3 - t2).count();
   }
 #endif
 
@@ -567,16 +589,16 @@ class Simulation {
     const int T = threads_;
     const std::size_t n = static_cast<std::size_t>(s_.n_total());
     if (buf_.size() != static_cast<std::size_t>(T) * 3 * n) buf_.assign(static_cast<std::size_t>(T) * 3 * n, 0.0);
-    thread_w_.assign(2 * static_cast<std::size_t>(T), 0.0);
-    thread_lo_.assign(static_cast<std::size_t>(T), 0);
+    slots_.resize(static_cast<std::size_t>(T));
+    for (ThreadSlot& slot : slots_) slot.max_d2 = slot.kxx = slot.kyy = slot.wxx = slot.wyy = 0, slot.lo = 0;
     if constexpr (Sample) {
-      thread_cs_.assign(static_cast<std::size_t>(T), *cs);
-      thread_pdf_.assign(static_cast<std::size_t>(T), cs->pdf ? *cs->pdf : LogHistogram{});
-      for (int t = 0; t < T; ++t) {
-        thread_cs_[t].reset();
-        thread_pdf_[t].counts.assign(thread_pdf_[t].counts.size(), 0);
-        thread_pdf_[t].below = thread_pdf_[t].above = thread_pdf_[t].total = 0;
-        thread_cs_[t].pdf = cs->pdf ? &thread_pdf_[t] : nullptr;
+      for (ThreadSlot& slot : slots_) {
+        slot.cs = *cs;
+        slot.cs.reset();
+        slot.pdf = cs->pdf ? *cs->pdf : LogHistogram{};
+        slot.pdf.counts.assign(slot.pdf.counts.size(), 0);
+        slot.pdf.below = slot.pdf.above = slot.pdf.total = 0;
+        slot.cs.pdf = cs->pdf ? &slot.pdf : nullptr;
       }
     }
   }
@@ -584,20 +606,21 @@ class Simulation {
   // Thread t's share of the pair list (inside a parallel region): thread 0 adds straight into
   // the state's force arrays (cleared before), thread t ≥ 1 into its own buffer. Pairs are
   // (i, j > i) sorted by i, so thread t writes only to disks ≥ the first i of its share
-  // (thread_lo_[t]); thread_reduce adds only that part of each buffer.
+  // (ThreadSlot::lo); thread_reduce adds only that part of each buffer.
   template <bool Sample>
   void thread_forces(int t) {
     const int T = threads_;
     const std::size_t n = static_cast<std::size_t>(s_.n_total()), np = s_.pairs.size();
     const std::size_t k0 = np * static_cast<std::size_t>(t) / T, k1 = np * static_cast<std::size_t>(t + 1) / T;
-    thread_lo_[t] = k0 < np ? s_.pairs.i[k0] : static_cast<int>(n);
+    ThreadSlot& mine = slots_[t];
+    mine.lo = k0 < np ? s_.pairs.i[k0] : static_cast<int>(n);
     double* bx = t == 0 ? s_.fx.data() : buf_.data() + static_cast<std::size_t>(t) * 3 * n;  // buffers: cleared by thread_reduce
     double* by = t == 0 ? s_.fy.data() : bx + n;
     double* bt = t == 0 ? s_.torque.data() : by + n;
     double twxx = 0, twyy = 0;
-    accumulate_range<Sample>(k0, k1, bx, by, bt, twxx, twyy, Sample ? &thread_cs_[t] : nullptr);
-    thread_w_[2 * t] = twxx;
-    thread_w_[2 * t + 1] = twyy;
+    accumulate_range<Sample>(k0, k1, bx, by, bt, twxx, twyy, Sample ? &mine.cs : nullptr);
+    mine.wxx = twxx;
+    mine.wyy = twyy;
   }
 
   // F of disks [a0, a1) += the buffers of threads 1, 2, … in thread order, over the part each
@@ -611,7 +634,7 @@ class Simulation {
     double* __restrict tq = s.torque.data();
     for (int q = 1; q < T; ++q) {
       double* __restrict b = buf_.data() + static_cast<std::size_t>(q) * 3 * n;
-      for (int a = std::max(a0, thread_lo_[q]); a < a1; ++a) {
+      for (int a = std::max(a0, slots_[q].lo); a < a1; ++a) {
         fx[a] += b[a];
         fy[a] += b[n + a];
         if constexpr (frictional) tq[a] += b[2 * n + a];
@@ -624,12 +647,13 @@ class Simulation {
   void threads_end(ContactSample* cs, double& wxx, double& wyy) {
     const int T = threads_;
     for (int t = 0; t < T; ++t) {
-      wxx += thread_w_[2 * t];
-      wyy += thread_w_[2 * t + 1];
+      wxx += slots_[t].wxx;
+      wyy += slots_[t].wyy;
     }
     if constexpr (Sample) {
       for (int t = 0; t < T; ++t) {
-        const ContactSample& c = thread_cs_[t];
+        const ContactSample& c = slots_[t].cs;
+        const LogHistogram& h = slots_[t].pdf;
         cs->w_xy += c.w_xy;
         cs->w_yx += c.w_yx;
         cs->n_contacts += c.n_contacts;
@@ -640,10 +664,10 @@ class Simulation {
         cs->n_slip += c.n_slip;
         cs->m_un2_sum += c.m_un2_sum;
         if (cs->pdf) {
-          for (std::size_t b = 0; b < cs->pdf->counts.size(); ++b) cs->pdf->counts[b] += thread_pdf_[t].counts[b];
-          cs->pdf->below += thread_pdf_[t].below;
-          cs->pdf->above += thread_pdf_[t].above;
-          cs->pdf->total += thread_pdf_[t].total;
+          for (std::size_t b = 0; b < cs->pdf->counts.size(); ++b) cs->pdf->counts[b] += h.counts[b];
+          cs->pdf->below += h.below;
+          cs->pdf->above += h.above;
+          cs->pdf->total += h.total;
         }
       }
     }
@@ -910,16 +934,22 @@ class Simulation {
   std::vector<double> perm_tmp_;
   int threads_ = 1;                // OpenMP threads of the force loop (1: serial)
   std::vector<double> buf_;        // per-thread force buffers (threads > 1): scratch
-  std::vector<double> thread_w_;
-  std::vector<double> thread_max_, thread_k_;  // per-thread drift maxima and kinetic sums
-  std::vector<int> thread_lo_;                 // lowest disk index each thread's pairs write
+  // What one thread writes during a step, on cache lines of its own: a line shared by two
+  // threads' writes moves between the cores at each write (≈ 240 ns here).
+  struct alignas(64) ThreadSlot {
+    double max_d2 = 0;          // largest squared displacement since the rebuild, of its disks
+    double kxx = 0, kyy = 0;    // kinetic stress sums of its disks
+    double wxx = 0, wyy = 0;    // contact virial of its pairs
+    int lo = 0;                 // lowest disk index its pairs write
+    std::vector<Candidate> cand;  // its rows' candidates in a rebuild
+    ContactSample cs;           // its pairs' sample (sample steps)
+    LogHistogram pdf;
+  };
+  std::vector<ThreadSlot> slots_;              // one per thread (threads > 1)
   CellGrid grid_;                              // cell list of the current rebuild: scratch
   std::vector<Candidate> cand_;                // candidates of the current rebuild: scratch
-  std::vector<std::vector<Candidate>> thread_cand_;
   bool need_rebuild_ = false;                  // decided by one thread, read by all
   std::vector<double> wrap_vx_;                // v_x before a wrap (threaded rebuilds): scratch
-  std::vector<ContactSample> thread_cs_;
-  std::vector<LogHistogram> thread_pdf_;
 };
 
 }  // namespace gouge::dem
