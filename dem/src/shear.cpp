@@ -371,10 +371,7 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
     report("prepare", 0, sc.prepare.max_time, 0, 0);
     while (!done) {
       double acc_a = 0, acc_b = 0;
-      for (std::int64_t k = 0; k < window; ++k) {
-        sim.template step<false>();
-        ++steps;
-        if (steps % guard_every == 0) guard();
+      auto accumulate = [&] {
         if constexpr (walls) {
           double fb = 0;
           for (int a = s.n_free; a < s.n_free + s.n_bottom; ++a) fb -= s.fy[a];
@@ -383,6 +380,13 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
         } else {
           acc_a += 0.5 * (s.sigma_xx_last + s.sigma_yy_last);
         }
+      };
+      for (std::int64_t k = 0; k < window;) {  // in runs up to the next guard, as below
+        const std::int64_t chunk = std::min<std::int64_t>(guard_every - steps % guard_every, window - k);
+        sim.advance(chunk, accumulate);
+        k += chunk;
+        steps += chunk;
+        if (steps % guard_every == 0) guard();
       }
       if constexpr (walls) {
         done = std::abs(acc_a / window - 1) < tol && std::abs(acc_b / window - 1) < tol;

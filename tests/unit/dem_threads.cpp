@@ -1,5 +1,5 @@
-// OpenMP force loop: same forces as the serial loop up to summation order, deterministic for a
-// given thread count, and sampling still does not perturb.
+// OpenMP steps: bit-identical to the serial step for any thread count (forces, springs,
+// stresses, samples), with and without sampling, rebuilds, Lees–Edwards wraps and a barostat.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,44 +14,79 @@ using namespace gouge::dem::testing;
 
 #if defined(GOUGE_HAVE_OPENMP)
 
-TEST_CASE("threads: forces equal the serial ones up to summation order; deterministic per count", "[unit][dem]") {
-  RunState s1 = dense_gas(3), s2 = s1, s3 = s1, s4 = s1;
-  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2), c = gas_sim(s3, 2), d = gas_sim(s4, 2);
+TEST_CASE("threads: bit-identical to the serial step for 2 and 3 threads, sampled or not", "[unit][dem]") {
+  // Same trajectory, springs, stresses and samples whatever the thread count: the forces are
+  // gathered in the serial loop's pair order, the virial and kinetic sums are block sums in
+  // block order, sample steps run the serial sampling loop.
+  RunState s1 = dense_gas(3), s2 = s1, s3 = s1;
+  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2), c = gas_sim(s3, 3);
   a.initialize();
   b.initialize();
   c.initialize();
-  d.initialize();
-  ContactSample cs_b, cs_a;
-  LogHistogram ha(16, 1e-6, 10), hb(16, 1e-6, 10);
-  cs_a.want_pdf = cs_b.want_pdf = cs_a.want_noise = cs_b.want_noise = true;
-  cs_a.mu_p = cs_b.mu_p = 0.3;
-  cs_a.pdf = &ha;
-  cs_b.pdf = &hb;
-  double fmax = 0;
-  for (int step = 0; step < 300; ++step) {
-    cs_a.reset();
-    cs_b.reset();
-    a.step<true>(&cs_a);
-    if (step % 3 == 0) b.step<true>(&cs_b); else b.step<false>();
-    c.step<true>(&cs_b);  // sampled every step: must not move off b's trajectory
-    d.step<false>();
-    if (step < 30) {
-      // first steps: trajectories still agree to round-off, so forces must too
-      for (int k = 0; k < s1.n_free; ++k) fmax = std::max(fmax, std::abs(s1.fx[k]));
-      for (int k = 0; k < s1.n_free; ++k) {
-        CHECK(std::abs(s1.fx[k] - s2.fx[k]) <= 1e-12 * fmax);  // reordered sums of O(100) terms
-        CHECK(std::abs(s1.fy[k] - s2.fy[k]) <= 1e-12 * fmax);
-      }
+  ContactSample cs[3];
+  LogHistogram h[3] = {LogHistogram(16, 1e-6, 10), LogHistogram(16, 1e-6, 10), LogHistogram(16, 1e-6, 10)};
+  for (int q = 0; q < 3; ++q) {
+    cs[q].want_pdf = cs[q].want_noise = cs[q].want_sliding_velocity = true;
+    cs[q].mu_p = 0.3;
+    cs[q].pdf = &h[q];
+  }
+  const std::int64_t r0 = s1.rebuilds;
+  for (int round = 0; round < 12; ++round) {
+    a.advance(25);  // long enough to adapt the threads' shares (adapt_split)
+    b.advance(25);
+    c.advance(25);
+    for (int q = 0; q < 3; ++q) cs[q].reset();
+    a.step<true>(&cs[0]);
+    b.step<true>(&cs[1]);
+    c.step<true>(&cs[2]);
+    for (int q = 1; q < 3; ++q) {
+      CHECK(cs[q].n_contacts == cs[0].n_contacts);
+      CHECK(cs[q].w_xy == cs[0].w_xy);
+      CHECK(cs[q].w_yy == cs[0].w_yy);
+      CHECK(cs[q].slip_sum == cs[0].slip_sum);
+      CHECK(cs[q].m_un2_sum == cs[0].m_un2_sum);
     }
   }
-  CHECK(fmax > 0);
-  CHECK(cs_a.n_contacts > 0);  // the gas collides
-  CHECK(s2.x == s3.x);  // same thread count, sampled or not: bit-identical
-  CHECK(s2.x == s4.x);
-  CHECK(s2.vx == s4.vx);
-  CHECK(s2.pairs.xi == s4.pairs.xi);
-  CHECK(hb.total > 0);
+  CHECK(s1.rebuilds - r0 >= 2);
+  CHECK(cs[0].n_contacts > 0);  // the gas collides
+  CHECK(h[0].total > 0);
+  CHECK(h[1].counts == h[0].counts);
+  CHECK(h[2].counts == h[0].counts);
+  for (const RunState* t : {&s2, &s3}) {
+    CHECK(t->step == s1.step);
+    CHECK(t->rebuilds == s1.rebuilds);
+    CHECK(t->x == s1.x);
+    CHECK(t->vx == s1.vx);
+    CHECK(t->omega == s1.omega);
+    CHECK(t->fx == s1.fx);
+    CHECK(t->torque == s1.torque);
+    CHECK(t->pairs.xi == s1.pairs.xi);
+    CHECK(t->sigma_xx_last == s1.sigma_xx_last);
+    CHECK(t->sigma_yy_last == s1.sigma_yy_last);
+  }
 }
+
+TEST_CASE("threads: a barostat run (stress fed back into the box) is bit-identical to the serial one",
+          "[unit][dem]") {
+  RunState s1 = dense_gas(7), s2 = s1;
+  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2);
+  for (GasSim* g : {&a, &b}) {
+    g->drive().control = LeesEdwards::BoxControl::barostat_y;
+    g->drive().p_target = 0.5;
+    g->drive().tau_b = 0.1;
+    g->drive().delta = 1e-3;
+    g->initialize();
+  }
+  const double L0 = s1.L_y;
+  a.advance(400);
+  b.advance(400);
+  CHECK(s1.L_y != L0);  // the barostat moved the box
+  CHECK(s2.L_y == s1.L_y);
+  CHECK(s2.y == s1.y);
+  CHECK(s2.vx == s1.vx);
+  CHECK(s2.sigma_yy_last == s1.sigma_yy_last);
+}
+
 TEST_CASE("threads: rebuilds that wrap disks across the sheared boundary keep the forces of the serial step",
           "[unit][dem]") {
   // Lees–Edwards wrapping shifts a disk's v_x by γ̇ L_y; the threaded step predicts the dashpot
@@ -73,7 +108,8 @@ TEST_CASE("threads: rebuilds that wrap disks across the sheared boundary keep th
   }
   CHECK(s1.rebuilds - r0 >= 3);  // several rebuilds, with disks wrapped at them
   CHECK(s1.rebuilds == s2.rebuilds);
-  CHECK(worst <= 1e-8 * fmax);  // round-off grown over 600 steps, not a γ̇ L_y velocity error
+  CHECK(fmax > 0);
+  CHECK(worst == 0);  // bit-identical (a missed γ̇ L_y shift would be ~fmax)
 }
 TEST_CASE("threads: advance(k) is k plain steps, bit for bit, in one parallel region", "[unit][dem]") {
   // Sheared and rebuilding (wraps across the sheared boundary included): the persistent region

@@ -75,6 +75,9 @@ class Simulation {
     const auto n = static_cast<std::size_t>(s_.n_total());
     if (s_.fx.size() != n) { s_.fx.assign(n, 0); s_.fy.assign(n, 0); s_.torque.assign(n, 0); }
     if (s_.disp_x.size() != n) { s_.disp_x.assign(n, 0); s_.disp_y.assign(n, 0); }
+    const auto kin_blocks = static_cast<std::size_t>((s_.n_free + disk_block - 1) / disk_block);
+    kin_x_.assign(kin_blocks, 0);
+    kin_y_.assign(kin_blocks, 0);
     vpx_.assign(n, 0);
     vpy_.assign(n, 0);
     wr_.assign(n, 0);
@@ -102,7 +105,7 @@ class Simulation {
   void step(ContactSample* sample = nullptr) {
 #if defined(GOUGE_HAVE_OPENMP)
     if (threads_ > 1) {
-      steps_threaded<Sample>(1, sample);
+      steps_threaded<Sample>(1, sample, [] {});
       return;
     }
 #endif
@@ -129,7 +132,11 @@ class Simulation {
     const AffineFlow u1 = drive_.flow(s);
     half_kick_range(0, n_free);
     double kxx = 0, kyy = 0;
-    if constexpr (DriveT::needs_virial) kinetic_range(0, n_free, u1, kxx, kyy);
+    if constexpr (DriveT::needs_virial) {
+      kinetic_blocks(0, n_free, u1);
+      kxx = sum_in_order(kin_x_);
+      kyy = sum_in_order(kin_y_);
+    }
     finish_step(kxx, kyy);
     const auto t4 = clock::now();
     timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
@@ -139,31 +146,47 @@ class Simulation {
 
   // `count` plain steps: the same as calling step<false>() `count` times (bit-identical), but
   // with threads one parallel region serves all of them (docs/performance.md, "Threads").
-  void advance(std::int64_t count) {
+  // on_step() runs after each step, on one thread, while the others wait: it may read the
+  // state, not change it.
+  template <class OnStep>
+  void advance(std::int64_t count, OnStep&& on_step) {
 #if defined(GOUGE_HAVE_OPENMP)
     if (threads_ > 1) {
-      steps_threaded<false>(count, nullptr);
+      steps_threaded<false>(count, nullptr, on_step);
       return;
     }
 #endif
-    for (std::int64_t q = 0; q < count; ++q) step<false>();
+    for (std::int64_t q = 0; q < count; ++q) {
+      step<false>();
+      on_step();
+    }
+  }
+  void advance(std::int64_t count) {
+    advance(count, [] {});
   }
 
 #if defined(GOUGE_HAVE_OPENMP)
-  // `count` steps with threads_ threads in one parallel region (a sample step: count = 1).
-  // Every element-wise phase runs on the thread's fixed range of disks (the kick, drift and
-  // predictor of a disk need only its own data, so they run without a barrier in between); the
-  // drive, the serial part of a list rebuild and the end of a step on thread 0; the pair list
-  // split as in compute_forces. Five SpinBarrier waits per step (six more in a rebuilding one).
-  // Deterministic for a given thread count. Timers: "force" also holds the force reduction and
-  // the second kick.
-  template <bool Sample>
-  void steps_threaded(std::int64_t count, ContactSample* sample) {
+  // `count` steps with threads_ threads in one parallel region (a sample step: count = 1),
+  // bit-identical to the serial step for any thread count (tests/unit/dem_threads.cpp):
+  //  - element-wise phases on the thread's range of disks [split_[t], split_[t+1]) (exact in any
+  //    split), the drive, the serial part of a list rebuild and the end of a step on thread 0;
+  //  - the pairs of [pair_split_[t], pair_split_[t+1]) store their forces per pair; each disk
+  //    then gathers its pairs' forces in pair order — the order in which the serial loop adds
+  //    them (gather_range) — so no force is summed in another order;
+  //  - the contact virial and the kinetic sums are sums of fixed blocks of pairs and of disks
+  //    added in block order, in the serial step too;
+  //  - a sample step's pairs run on thread 0 alone, by the serial sampling loop (rare steps).
+  // The ranges follow the threads' measured speeds (adapt_split, after each call), so that a
+  // core slowed by the host does not hold the other one back; the results do not depend on it.
+  // Five SpinBarrier waits per step (four more in a rebuilding one). Timers: "force" also holds
+  // the force gather and the second kick.
+  template <bool Sample, class OnStep>
+  void steps_threaded(std::int64_t count, ContactSample* sample, OnStep&& on_step) {
     using clock = std::chrono::steady_clock;
     RunState& s = s_;
     const double dt = law_.dt;
-    const int n_free = s.n_free, n = s.n_total(), T = threads_;
-    threads_begin<Sample>(sample);
+    const int n_free = s.n_free, T = threads_;
+    threads_setup();
     SpinBarrier barrier(T);
     clock::time_point t0, t1, t2;  // thread 0's
     AffineFlow u, u1;              // written by thread 0, read by all after a barrier
@@ -171,8 +194,7 @@ class Simulation {
     {
       const int t = omp_get_thread_num();
       ThreadSlot& mine = slots_[t];
-      const auto [a0, a1] = thread_rows(t, n);
-      const int f1 = std::min(a1, n_free);
+      mine.busy = 0;
       for (std::int64_t q = 0; q < count; ++q) {
         if (t == 0) {
           t0 = clock::now();
@@ -181,11 +203,15 @@ class Simulation {
           u = drive_.flow(s);
         }
         barrier.arrive_and_wait();
+        const int a0 = split_[t], a1 = split_[t + 1], f1 = std::min(a1, n_free);
+        auto b0 = clock::now();
         half_kick_range(a0, f1);
         mine.max_d2 = drift_range(a0, a1, u);
         if constexpr (damped || Sample) predict_range(a0, a1);
-        clear_forces_range(a0, a1);  // F(t) of these disks is no longer needed
-        surface_speeds(a0, a1);      // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
+        surface_speeds(a0, a1);  // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
+        // F(t) stays until the pair phase: a rebuild's wrap may have to predict again
+        auto b1 = clock::now();
+        mine.busy += std::chrono::duration<double>(b1 - b0).count();
         barrier.arrive_and_wait();
         if (t == 0) {
           drive_.after_drift(s, dt, r_cut_);
@@ -211,36 +237,46 @@ class Simulation {
             cand_.clear();
             for (int q2 = 0; q2 < T; ++q2) cand_.insert(cand_.end(), slots_[q2].cand.begin(), slots_[q2].cand.end());
             rebuild_end(cand_);
+            threads_pairs_changed();
             t2 = clock::now();
             if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
             u1 = drive_.flow(s);
           }
           barrier.arrive_and_wait();
         }
-        thread_forces<Sample>(t);
-        barrier.arrive_and_wait();
-        thread_reduce(a0, a1);
-        half_kick_range(a0, f1);
-        if constexpr (DriveT::needs_virial) {
-          double kx = 0, ky = 0;
-          kinetic_range(a0, f1, u1, kx, ky);
-          mine.kxx = kx;
-          mine.kyy = ky;
+        b0 = clock::now();
+        if constexpr (Sample) {
+          if (t == 0) {
+            double wxx = 0, wyy = 0;
+            clear_forces_range(0, s.n_total());
+            accumulate_range<true>(0, s.pairs.size(), s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, sample);
+            w_xx_ = sample->w_xx = wxx;
+            w_yy_ = sample->w_yy = wyy;
+          }
+        } else {
+          store_pair_forces(pair_split_[t], pair_split_[t + 1]);
         }
+        b1 = clock::now();
+        mine.busy += std::chrono::duration<double>(b1 - b0).count();
+        barrier.arrive_and_wait();
+        b0 = clock::now();
+        if constexpr (!Sample) gather_range(a0, a1);
+        half_kick_range(a0, f1);
+        if constexpr (DriveT::needs_virial) kinetic_blocks(a0, f1, u1);
+        b1 = clock::now();
+        mine.busy += std::chrono::duration<double>(b1 - b0).count();
         barrier.arrive_and_wait();
         if (t == 0) {
-          double wxx = 0, wyy = 0;
-          threads_end<Sample>(sample, wxx, wyy);
-          w_xx_ = wxx;
-          w_yy_ = wyy;
-          if constexpr (Sample) {
-            sample->w_xx = wxx;
-            sample->w_yy = wyy;
+          if constexpr (!Sample) {
+            if constexpr (DriveT::needs_virial) {
+              w_xx_ = sum_in_order(block_wx_);  // the serial loop's block sums, in its order
+              w_yy_ = sum_in_order(block_wy_);
+            }
           }
           double kxx = 0, kyy = 0;
-          for (int q2 = 0; q2 < T; ++q2) {
-            kxx += slots_[q2].kxx;
-            kyy += slots_[q2].kyy;
+          if constexpr (DriveT::needs_virial) {
+            kxx = sum_in_order(kin_x_);
+            kyy = sum_in_order(kin_y_);
           }
           const auto t3 = clock::now();
           finish_step(kxx, kyy);
@@ -248,9 +284,11 @@ class Simulation {
           timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
           timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
           timers_.force += std::chrono::duration<double>(t3 - t2).count();
+          on_step();
         }
       }
     }
+    if (count >= adapt_min_steps) adapt_split();
   }
 #endif
 
@@ -272,14 +310,18 @@ class Simulation {
   // wrap, re-sort when due and the cell list; then candidates_of_rows over ranges of disks;
   // then the list with its history from the candidates in (i, j) order.
   // `predicted`: the predicted velocities of this step exist already (threaded step); wrapping
-  // a disk across the Lees–Edwards boundary shifts its v_x by γ̇ L_y, and its prediction by the
-  // same (tests/unit/dem_threads.cpp).
+  // a disk across the Lees–Edwards boundary shifts its v_x by γ̇ L_y, so its prediction is made
+  // again from the shifted v_x and F(t), as the serial step (which wraps before it predicts)
+  // makes it (tests/unit/dem_threads.cpp).
   void rebuild_begin(bool predicted = false) {
     const bool shift_prediction = DriveT::periodic_y && predicted;
     if (shift_prediction) wrap_vx_ = s_.vx;
     drive_.wrap(s_);
-    if (shift_prediction)
-      for (int a = 0; a < s_.n_total(); ++a) vpx_[a] += s_.vx[a] - wrap_vx_[a];
+    if (shift_prediction) {  // predict_range's arithmetic again, from the shifted v_x and F(t)
+      const double hdt = 0.5 * law_.dt;
+      for (int a = 0; a < s_.n_total(); ++a)
+        if (s_.vx[a] != wrap_vx_[a]) vpx_[a] = s_.vx[a] + hdt * s_.fx[a] * s_.inv_mass[a];
+    }
     if (sort_every_ > 0 && s_.rebuilds % sort_every_ == 0) sort_spatially();
     build_cells(grid_, s_.x, s_.y, s_.radius, drive_.geometry(s_), skin_);
   }
@@ -296,6 +338,7 @@ class Simulation {
     opt.frictional = frictional;
     opt.n_free = s_.n_free;
     attach_history(s_.pairs, cand, s_.n_total(), opt, eta_of);
+    pairs_ready_ = false;
     std::fill(s_.disp_x.begin(), s_.disp_x.end(), 0.0);
     std::fill(s_.disp_y.begin(), s_.disp_y.end(), 0.0);
     s_.affine_budget = 0;
@@ -406,9 +449,9 @@ class Simulation {
   // F = the constant body force (or 0), τ = 0 on disks [a0, a1): the start of the pair sums
   void clear_forces_range(int a0, int a1) {
     RunState& s = s_;
-    for (int a = a0; a < a1; ++a) {
-      s.fx[a] = s.fx_ext.empty() ? 0.0 : s.fx_ext[a];
-      s.fy[a] = s.fy_ext.empty() ? 0.0 : s.fy_ext[a];
+    for (int a = a0; a < a1; ++a) {  // + 0.0: a body force of −0 starts the sums at +0 (gather_range)
+      s.fx[a] = s.fx_ext.empty() ? 0.0 : s.fx_ext[a] + 0.0;
+      s.fy[a] = s.fy_ext.empty() ? 0.0 : s.fy_ext[a] + 0.0;
     }
     if constexpr (frictional) std::fill(s.torque.begin() + a0, s.torque.begin() + a1, 0.0);
   }
@@ -419,20 +462,31 @@ class Simulation {
       for (int a = a0; a < a1; ++a) wr_[a] = s_.omega[a] * s_.radius[a];
   }
 
-  // kinetic stress sums Σ m (v_x − u(y))², Σ m v_y² of free disks [a0, a1)
-  void kinetic_range(int a0, int a1, const AffineFlow& u1, double& kxx, double& kyy) const {
+  // Kinetic stress sums Σ m (v_x − u(y))², Σ m v_y² of free disks [a0, a1), a0 a multiple of
+  // disk_block: one partial sum per block of disk_block disks (kin_x_[b], kin_y_[b]); the total
+  // is their sum in block order (sum_in_order), whichever thread computed each block.
+  void kinetic_blocks(int a0, int a1, const AffineFlow& u1) {
     const double* __restrict vx = s_.vx.data();
     const double* __restrict vy = s_.vy.data();
     const double* __restrict y = s_.y.data();
     const double* __restrict m = s_.mass.data();
-    double sx = kxx, sy = kyy;
-    for (int a = a0; a < a1; ++a) {
-      const double wx = vx[a] - u1(y[a]);
-      sx += m[a] * wx * wx;
-      sy += m[a] * vy[a] * vy[a];
+    for (int b0 = a0; b0 < a1; b0 += disk_block) {
+      const int b1 = std::min(a1, b0 + disk_block);
+      double sx = 0, sy = 0;
+      for (int a = b0; a < b1; ++a) {
+        const double wx = vx[a] - u1(y[a]);
+        sx += m[a] * wx * wx;
+        sy += m[a] * vy[a] * vy[a];
+      }
+      kin_x_[static_cast<std::size_t>(b0 / disk_block)] = sx;
+      kin_y_[static_cast<std::size_t>(b0 / disk_block)] = sy;
     }
-    kxx = sx;
-    kyy = sy;
+  }
+
+  static double sum_in_order(const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum;
   }
 
   void finish_step(double kxx, double kyy) {
@@ -528,6 +582,7 @@ class Simulation {
       ++L.first[static_cast<std::size_t>(tmp[k].i) + 1];
     }
     for (int a = 0; a < N; ++a) L.first[a + 1] += L.first[a];
+    pairs_ready_ = false;
   }
 
   void finish_virial() {
@@ -545,29 +600,14 @@ class Simulation {
     }
   }
 
+  // Forces at the current positions by the serial loop (the start of a run; the threaded step
+  // gives the same bits).
   template <bool Sample>
   void compute_forces(ContactSample* cs) {
     RunState& s = s_;
-    const std::size_t np = s.pairs.size();
-    const std::size_t n = static_cast<std::size_t>(s.n_total());
     double wxx = 0, wyy = 0;
-    clear_forces_range(0, static_cast<int>(n));
-    if (threads_ <= 1) {
-      accumulate_range<Sample>(0, np, s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, cs);
-    } else {
-#if defined(GOUGE_HAVE_OPENMP)
-      threads_begin<Sample>(cs);
-#pragma omp parallel num_threads(threads_) proc_bind(spread)
-      {
-        const int t = omp_get_thread_num();
-        thread_forces<Sample>(t);
-#pragma omp barrier
-        const auto [a0, a1] = thread_rows(t, static_cast<int>(n));
-        thread_reduce(a0, a1);
-      }
-      threads_end<Sample>(cs, wxx, wyy);
-#endif
-    }
+    clear_forces_range(0, s.n_total());
+    accumulate_range<Sample>(0, s.pairs.size(), s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, cs);
     w_xx_ = wxx;
     w_yy_ = wyy;
     if constexpr (Sample) {
@@ -576,102 +616,162 @@ class Simulation {
     }
   }
 
-  // ---- threads (threads_ > 1): deterministic for a given thread count: a fixed static split
-  // of the pair list, a force buffer for each thread but the first and a sample accumulator per
-  // thread, reduced in thread order; element-wise loops split into fixed contiguous ranges.
-  std::pair<int, int> thread_rows(int t, int n) const {
-    const auto T = static_cast<std::int64_t>(threads_);
-    return {static_cast<int>(n * t / T), static_cast<int>(n * (t + 1) / T)};
+#if defined(GOUGE_HAVE_OPENMP)
+  // ---- threads (threads_ > 1): the ranges, the per-pair forces and their gather ----
+  void threads_setup() {
+    const auto T = static_cast<std::size_t>(threads_);
+    if (slots_.size() != T) {
+      slots_.assign(T, ThreadSlot{});
+      share_.assign(T, 1.0 / static_cast<double>(T));
+      split_.assign(T + 1, 0);
+      set_split();
+    }
+    if (!pairs_ready_) threads_pairs_changed();
   }
 
-  template <bool Sample>
-  void threads_begin(ContactSample* cs) {
+  // Disk ranges from the threads' shares: boundaries at multiples of disk_block (the kinetic
+  // sums' blocks), so every block lies in one thread's range.
+  void set_split() {
+    const int T = threads_, n = s_.n_total();
+    double cum = 0;
+    split_[0] = 0;
+    for (int t = 1; t < T; ++t) {
+      cum += share_[t - 1];
+      const int m = static_cast<int>(std::lround(cum * n / disk_block)) * disk_block;
+      split_[t] = std::clamp(m, split_[t - 1], n);
+    }
+    split_[T] = n;
+    set_pair_split();
+  }
+
+  // Pair ranges: the pairs of each thread's disks (pairs are sorted by i), boundaries rounded
+  // down to multiples of pair_block (the virial's blocks).
+  void set_pair_split() {
     const int T = threads_;
-    const std::size_t n = static_cast<std::size_t>(s_.n_total());
-    if (buf_.size() != static_cast<std::size_t>(T) * 3 * n) buf_.assign(static_cast<std::size_t>(T) * 3 * n, 0.0);
-    slots_.resize(static_cast<std::size_t>(T));
-    for (ThreadSlot& slot : slots_) slot.max_d2 = slot.kxx = slot.kyy = slot.wxx = slot.wyy = 0, slot.lo = 0;
-    if constexpr (Sample) {
-      for (ThreadSlot& slot : slots_) {
-        slot.cs = *cs;
-        slot.cs.reset();
-        slot.pdf = cs->pdf ? *cs->pdf : LogHistogram{};
-        slot.pdf.counts.assign(slot.pdf.counts.size(), 0);
-        slot.pdf.below = slot.pdf.above = slot.pdf.total = 0;
-        slot.cs.pdf = cs->pdf ? &slot.pdf : nullptr;
+    const std::size_t np = s_.pairs.size();
+    pair_split_.assign(static_cast<std::size_t>(T) + 1, 0);
+    for (int t = 1; t < T; ++t) {
+      const auto k = static_cast<std::size_t>(s_.pairs.first[static_cast<std::size_t>(split_[t])]);
+      pair_split_[t] = std::max(pair_split_[t - 1], std::min(np, k / pair_block * pair_block));
+    }
+    pair_split_[T] = np;
+  }
+
+  // After the pair list changed (rebuild, re-sort): sizes of the per-pair arrays, the pair ranges
+  // and the incidence of each disk as the second disk j of a pair (pair indices in ascending
+  // order, by a counting sort).
+  void threads_pairs_changed() {
+    const VerletList& L = s_.pairs;
+    const std::size_t np = L.size(), n = static_cast<std::size_t>(s_.n_total());
+    pf_x_.resize(np);
+    pf_y_.resize(np);
+    pf_t_.resize(np);
+    block_wx_.resize((np + pair_block - 1) / pair_block);
+    block_wy_.resize(block_wx_.size());
+    // each disk's pairs in ascending order: those where it is j (all before its own), then its own
+    inc_first_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < np; ++k) ++inc_first_[static_cast<std::size_t>(L.j[k]) + 1];
+    for (std::size_t a = 0; a < n; ++a)
+      inc_first_[a + 1] += inc_first_[a] + (L.first[a + 1] - L.first[a]);
+    inc_pair_.resize(2 * np);
+    inc_sign_.resize(2 * np);
+    inc_fill_.assign(inc_first_.begin(), inc_first_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) {  // ascending k: the j entries of a disk in order,
+      const auto i = static_cast<std::size_t>(L.i[k]), j = static_cast<std::size_t>(L.j[k]);
+      const int mj = inc_fill_[j]++;      // and all of them before its own (k ≥ first[j])
+      inc_pair_[mj] = static_cast<int>(k);
+      inc_sign_[mj] = -1.0;
+      const int mi = inc_first_[i + 1] - (L.first[i + 1] - static_cast<int>(k));
+      inc_pair_[mi] = static_cast<int>(k);
+      inc_sign_[mi] = 1.0;
+    }
+    set_pair_split();
+    pairs_ready_ = true;
+  }
+
+  // Pairs [k0, k1) (k0 a multiple of pair_block): force and f_t per pair into pf_* (+0 for a pair
+  // that does not touch), the virial's block sums into block_w*_ — the values the serial loop
+  // adds, in its order, nothing added to the disks yet.
+  void store_pair_forces(std::size_t k0, std::size_t k1) {
+    const PairInputs in = pair_inputs();
+    const int* __restrict pi = s_.pairs.i.data();
+    const int* __restrict pj = s_.pairs.j.data();
+    alignas(64) double bWx[pair_block], bWy[pair_block];
+    alignas(64) int bTouch[pair_block];
+    for (std::size_t kb = k0; kb < k1; kb += pair_block) {
+      const std::size_t nb = std::min(pair_block, k1 - kb);
+      double* __restrict bFx = pf_x_.data() + kb;
+      double* __restrict bFy = pf_y_.data() + kb;
+      double* __restrict bFt = pf_t_.data() + kb;
+      block_forces(in, pi, pj, kb, nb, bFx, bFy, bFt, bWx, bWy, bTouch);
+      if constexpr (DriveT::needs_virial) {
+        double bwx = 0, bwy = 0;  // non-touching pairs add ±0: the serial block sums' bits
+        for (std::size_t q = 0; q < nb; ++q) {
+          bwx += bWx[q];
+          bwy += bWy[q];
+        }
+        block_wx_[kb / pair_block] = bwx;
+        block_wy_[kb / pair_block] = bwy;
       }
     }
   }
 
-  // Thread t's share of the pair list (inside a parallel region): thread 0 adds straight into
-  // the state's force arrays (cleared before), thread t ≥ 1 into its own buffer. Pairs are
-  // (i, j > i) sorted by i, so thread t writes only to disks ≥ the first i of its share
-  // (ThreadSlot::lo); thread_reduce adds only that part of each buffer.
-  template <bool Sample>
-  void thread_forces(int t) {
-    const int T = threads_;
-    const std::size_t n = static_cast<std::size_t>(s_.n_total()), np = s_.pairs.size();
-    const std::size_t k0 = np * static_cast<std::size_t>(t) / T, k1 = np * static_cast<std::size_t>(t + 1) / T;
-    ThreadSlot& mine = slots_[t];
-    mine.lo = k0 < np ? s_.pairs.i[k0] : static_cast<int>(n);
-    double* bx = t == 0 ? s_.fx.data() : buf_.data() + static_cast<std::size_t>(t) * 3 * n;  // buffers: cleared by thread_reduce
-    double* by = t == 0 ? s_.fy.data() : bx + n;
-    double* bt = t == 0 ? s_.torque.data() : by + n;
-    double twxx = 0, twyy = 0;
-    accumulate_range<Sample>(k0, k1, bx, by, bt, twxx, twyy, Sample ? &mine.cs : nullptr);
-    mine.wxx = twxx;
-    mine.wyy = twyy;
-  }
-
-  // F of disks [a0, a1) += the buffers of threads 1, 2, … in thread order, over the part each
-  // thread wrote; the entries read are cleared for the next evaluation.
-  void thread_reduce(int a0, int a1) {
+  // F, τ of disks [a0, a1) += their pairs' forces in ascending pair order: first the pairs where
+  // the disk is j (all have i < a, so they come first in the (i, j)-sorted list), then its own
+  // pairs (as i). That is the order, and these are the operations, of the serial loop, so the
+  // sums are bit-identical to it. The serial loop skips pairs that do not touch; here they add
+  // their stored +0, which changes no sum: x + (±0) = x for x ≠ 0, and a sum that starts at a
+  // cleared +0 (clear_forces_range) is never −0. Branch-free (a branch on touching mispredicts).
+  void gather_range(int a0, int a1) {
     RunState& s = s_;
-    const int T = threads_;
-    const std::size_t n = static_cast<std::size_t>(s.n_total());
+    const int* __restrict inc = inc_first_.data();
+    const int* __restrict pk = inc_pair_.data();
+    const double* __restrict sg = inc_sign_.data();
+    const double* __restrict Fx = pf_x_.data();
+    const double* __restrict Fy = pf_y_.data();
+    const double* __restrict Ft = pf_t_.data();
+    const double* __restrict rad = s.radius.data();
     double* __restrict fx = s.fx.data();
     double* __restrict fy = s.fy.data();
     double* __restrict tq = s.torque.data();
-    for (int q = 1; q < T; ++q) {
-      double* __restrict b = buf_.data() + static_cast<std::size_t>(q) * 3 * n;
-      for (int a = std::max(a0, slots_[q].lo); a < a1; ++a) {
-        fx[a] += b[a];
-        fy[a] += b[n + a];
-        if constexpr (frictional) tq[a] += b[2 * n + a];
-        b[a] = b[n + a] = b[2 * n + a] = 0;
+    const double* ext_x = s.fx_ext.empty() ? nullptr : s.fx_ext.data();
+    const double* ext_y = s.fy_ext.empty() ? nullptr : s.fy_ext.data();
+    for (int a = a0; a < a1; ++a) {
+      double sx = ext_x ? ext_x[a] + 0.0 : 0.0, sy = ext_y ? ext_y[a] + 0.0 : 0.0, st = 0;  // as clear_forces_range
+      const double ra = rad[a];
+      for (int m = inc[a]; m < inc[a + 1]; ++m) {
+        const int k = pk[m];
+        sx += sg[m] * Fx[k];  // (−1)·F is exact: sx + (−F) is sx − F, bit for bit
+        sy += sg[m] * Fy[k];
+        if constexpr (frictional) st -= ra * Ft[k];
       }
+      fx[a] = sx;
+      fy[a] = sy;
+      if constexpr (frictional) tq[a] = st;
     }
   }
 
-  template <bool Sample>
-  void threads_end(ContactSample* cs, double& wxx, double& wyy) {
+  // Shares of the next call from this call's busy time of each thread (work ∝ share): half-way
+  // to the shares that would have made them equal, each kept ≥ 0.2/T.
+  void adapt_split() {
     const int T = threads_;
+    double sum = 0;
+    std::vector<double>& speed = speed_;
+    speed.assign(static_cast<std::size_t>(T), 0.0);
     for (int t = 0; t < T; ++t) {
-      wxx += slots_[t].wxx;
-      wyy += slots_[t].wyy;
+      if (!(slots_[t].busy > 0)) return;
+      speed[t] = share_[t] / slots_[t].busy;
+      sum += speed[t];
     }
-    if constexpr (Sample) {
-      for (int t = 0; t < T; ++t) {
-        const ContactSample& c = slots_[t].cs;
-        const LogHistogram& h = slots_[t].pdf;
-        cs->w_xy += c.w_xy;
-        cs->w_yx += c.w_yx;
-        cs->n_contacts += c.n_contacts;
-        cs->n_sliding += c.n_sliding;
-        cs->z_sum += c.z_sum;
-        cs->slip_sum += c.slip_sum;
-        cs->slip2_sum += c.slip2_sum;
-        cs->n_slip += c.n_slip;
-        cs->m_un2_sum += c.m_un2_sum;
-        if (cs->pdf) {
-          for (std::size_t b = 0; b < cs->pdf->counts.size(); ++b) cs->pdf->counts[b] += h.counts[b];
-          cs->pdf->below += h.below;
-          cs->pdf->above += h.above;
-          cs->pdf->total += h.total;
-        }
-      }
+    double total = 0;
+    for (int t = 0; t < T; ++t) {
+      share_[t] = std::max(0.2 / T, 0.5 * share_[t] + 0.5 * speed[t] / sum);
+      total += share_[t];
     }
+    for (int t = 0; t < T; ++t) share_[t] /= total;
+    set_split();
   }
+#endif
 
   // What the pair arithmetic reads, as raw pointers taken once per evaluation.
   struct PairInputs {
@@ -809,6 +909,8 @@ class Simulation {
   // the same sums in the same order as the scalar loop, so the trajectory is bit-identical
   // (docs/performance.md). Otherwise, and on sample steps, one scalar loop (sample steps also
   // accumulate the observables there).
+  static constexpr std::size_t pair_block = 64;  // pairs per block (vector loop, virial sums)
+  static constexpr int disk_block = 64;          // disks per block of the kinetic sums
 #if defined(__AVX2__)
   static constexpr bool vector_pair_loop = true;
 #else
@@ -824,43 +926,18 @@ class Simulation {
     const double* __restrict rad = s.radius.data();
     double lwxx = 0, lwyy = 0;  // local: kept in registers
     if constexpr (!Sample && vector_pair_loop) {
-      constexpr std::size_t B = 64;
-      alignas(64) double bFx[B], bFy[B], bFt[B], bWx[B], bWy[B];
-      alignas(64) int bRare[B], bTouch[B], touching[B];
-      for (std::size_t kb = k0; kb < k1; kb += B) {
-        const std::size_t nb = std::min(B, k1 - kb);
-        int n_rare = 0;
-#pragma omp simd reduction(+ : n_rare)
-        for (std::size_t q = 0; q < nb; ++q) {
-          const std::size_t k = kb + q;
-          const PairResult p = pair_force<true>(in, k, pi[k], pj[k], false);
-          bFx[q] = p.Fx;
-          bFy[q] = p.Fy;
-          bFt[q] = p.touching ? p.f_t : 0.0;
-          bWx[q] = p.Fx * p.dx;
-          bWy[q] = p.Fy * p.dy;
-          bRare[q] = p.rare;
-          bTouch[q] = p.touching;
-          n_rare += p.rare;
-        }
-        if (n_rare > 0) {  // onsets and fast pairs: the scalar form, from the spring before the step
-          for (std::size_t q = 0; q < nb; ++q) {
-            if (!bRare[q]) continue;
-            const std::size_t k = kb + q;
-            const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
-            bFx[q] = p.Fx;
-            bFy[q] = p.Fy;
-            bFt[q] = p.f_t;
-            bWx[q] = p.Fx * p.dx;
-            bWy[q] = p.Fy * p.dy;
-          }
-        }
+      alignas(64) double bFx[pair_block], bFy[pair_block], bFt[pair_block], bWx[pair_block], bWy[pair_block];
+      alignas(64) int bTouch[pair_block], touching[pair_block];
+      for (std::size_t kb = k0; kb < k1; kb += pair_block) {
+        const std::size_t nb = std::min(pair_block, k1 - kb);
+        block_forces(in, pi, pj, kb, nb, bFx, bFy, bFt, bWx, bWy, bTouch);
         // the touching pairs of the block, in order (branch-free compaction), then their sums
         int n_touch = 0;
         for (std::size_t q = 0; q < nb; ++q) {
           touching[n_touch] = static_cast<int>(q);
           n_touch += bTouch[q];
         }
+        double bwx = 0, bwy = 0;  // the virial: block sums, added in block order
         for (int t = 0; t < n_touch; ++t) {
           const std::size_t q = static_cast<std::size_t>(touching[t]);
           const int i = pi[kb + q], j = pj[kb + q];
@@ -873,14 +950,22 @@ class Simulation {
             tq[j] -= rad[j] * bFt[q];
           }
           if constexpr (DriveT::needs_virial) {
-            lwxx += bWx[q];
-            lwyy += bWy[q];
+            bwx += bWx[q];
+            bwy += bWy[q];
           }
         }
+        lwxx += bwx;
+        lwyy += bwy;
       }
     } else {
       [[maybe_unused]] const int n_free = s.n_free;
+      double bwx = 0, bwy = 0;  // the virial's block sums, as in the vector loop
       for (std::size_t k = k0; k < k1; ++k) {
+        if (k % pair_block == 0 && k != k0) {
+          lwxx += bwx;
+          lwyy += bwy;
+          bwx = bwy = 0;
+        }
         const int i = pi[k], j = pj[k];
         const PairResult p = pair_force<false>(in, k, i, j, Sample);
         if (!p.touching) continue;
@@ -893,8 +978,8 @@ class Simulation {
           tq[j] -= rad[j] * p.f_t;
         }
         if constexpr (DriveT::needs_virial || Sample) {
-          lwxx += p.Fx * p.dx;
-          lwyy += p.Fy * p.dy;
+          bwx += p.Fx * p.dx;
+          bwy += p.Fy * p.dy;
         }
         if constexpr (Sample) {
         ContactSample& c = *cs;
@@ -915,9 +1000,60 @@ class Simulation {
           if (c.want_pdf && !p.sliding) c.pdf->add(p.f_n - std::abs(p.f_t) / c.mu_p);  // p D̄ = 1
         }
       }
+      lwxx += bwx;
+      lwyy += bwy;
     }
     wxx += lwxx;
     wyy += lwyy;
+  }
+
+  // The pairs [kb, kb + nb) of one block: each pair's force, f_t (0 unless touching), virial
+  // terms F_x d_x, F_y d_y and touching flag. With vector gathers: the kernel vectorised over the
+  // block, the rare pairs (contact onset, fast pairs) redone by the scalar form from the spring
+  // before the step; otherwise the scalar form pair by pair. Same values either way.
+  [[gnu::always_inline]] void block_forces(const PairInputs& in, const int* __restrict pi, const int* __restrict pj,
+                                           std::size_t kb, std::size_t nb, double* __restrict bFx,
+                                           double* __restrict bFy, double* __restrict bFt, double* __restrict bWx,
+                                           double* __restrict bWy, int* __restrict bTouch) {
+    if constexpr (vector_pair_loop) {
+      alignas(64) int bRare[pair_block];
+      int n_rare = 0;
+#pragma omp simd reduction(+ : n_rare)
+      for (std::size_t q = 0; q < nb; ++q) {
+        const std::size_t k = kb + q;
+        const PairResult p = pair_force<true>(in, k, pi[k], pj[k], false);
+        bFx[q] = p.Fx;
+        bFy[q] = p.Fy;
+        bFt[q] = p.touching ? p.f_t : 0.0;
+        bWx[q] = p.Fx * p.dx;
+        bWy[q] = p.Fy * p.dy;
+        bRare[q] = p.rare;
+        bTouch[q] = p.touching;
+        n_rare += p.rare;
+      }
+      if (n_rare == 0) return;
+      for (std::size_t q = 0; q < nb; ++q) {
+        if (!bRare[q]) continue;
+        const std::size_t k = kb + q;
+        const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
+        bFx[q] = p.Fx;
+        bFy[q] = p.Fy;
+        bFt[q] = p.f_t;
+        bWx[q] = p.Fx * p.dx;
+        bWy[q] = p.Fy * p.dy;
+      }
+    } else {
+      for (std::size_t q = 0; q < nb; ++q) {
+        const std::size_t k = kb + q;
+        const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
+        bFx[q] = p.Fx;
+        bFy[q] = p.Fy;
+        bFt[q] = p.touching ? p.f_t : 0.0;
+        bWx[q] = p.Fx * p.dx;
+        bWy[q] = p.Fy * p.dy;
+        bTouch[q] = p.touching;
+      }
+    }
   }
 
   RunState& s_;
@@ -933,19 +1069,24 @@ class Simulation {
   std::vector<int> sort_key_, sort_count_, perm_int_, perm_inv_;
   std::vector<double> perm_tmp_;
   int threads_ = 1;                // OpenMP threads of the force loop (1: serial)
-  std::vector<double> buf_;        // per-thread force buffers (threads > 1): scratch
+  std::vector<double> kin_x_, kin_y_;  // kinetic sums per block of disk_block free disks: scratch
   // What one thread writes during a step, on cache lines of its own: a line shared by two
   // threads' writes moves between the cores at each write (≈ 240 ns here).
   struct alignas(64) ThreadSlot {
-    double max_d2 = 0;          // largest squared displacement since the rebuild, of its disks
-    double kxx = 0, kyy = 0;    // kinetic stress sums of its disks
-    double wxx = 0, wyy = 0;    // contact virial of its pairs
-    int lo = 0;                 // lowest disk index its pairs write
+    double max_d2 = 0;            // largest squared displacement since the rebuild, of its disks
+    double busy = 0;              // seconds of work in the current call (adapt_split)
     std::vector<Candidate> cand;  // its rows' candidates in a rebuild
-    ContactSample cs;           // its pairs' sample (sample steps)
-    LogHistogram pdf;
   };
   std::vector<ThreadSlot> slots_;              // one per thread (threads > 1)
+  std::vector<double> share_, speed_;          // fraction of the disks of each thread; scratch
+  std::vector<int> split_;                     // thread t's disks: [split_[t], split_[t+1])
+  std::vector<std::size_t> pair_split_;        // thread t's pairs: [pair_split_[t], pair_split_[t+1])
+  static constexpr std::int64_t adapt_min_steps = 20;  // calls this long adapt the shares
+  bool pairs_ready_ = false;                   // per-pair arrays and incidence match the list
+  std::vector<double> pf_x_, pf_y_, pf_t_;     // per-pair F_x, F_y, f_t of the current evaluation
+  std::vector<double> block_wx_, block_wy_;    // virial sums per block of pair_block pairs
+  std::vector<int> inc_first_, inc_pair_, inc_fill_;  // each disk's pairs, ascending (CSR)
+  std::vector<double> inc_sign_;                      // +1 where the disk is i, −1 where j
   CellGrid grid_;                              // cell list of the current rebuild: scratch
   std::vector<Candidate> cand_;                // candidates of the current rebuild: scratch
   bool need_rebuild_ = false;                  // decided by one thread, read by all
