@@ -1,8 +1,8 @@
 // Google Benchmark of one DEM step (a command, not a test): particle-steps/s of the force loop
 // + integration + neighbour search in steady shear of the bench scene (scenes/bench-le.toml:
 // bidisperse 1 : 1.4, φ = 0.82 Lees–Edwards or rough walls, Δ = 1e-3, I = 0.012, dt = t_c/50).
-//   build/bench/bench_dem_step --benchmark_counters_tabular=true --benchmark_repetitions=3 \
-//       --benchmark_report_aggregates_only=true
+//   build/bench/bench_dem_step --benchmark_counters_tabular=true --benchmark_repetitions=3
+//       --benchmark_report_aggregates_only=true   (one command line)
 // Families (docs/performance.md has the table and the commands):
 //   BM_spec_*    each specialisation against the general instantiation on the SAME physical scene
 //                (e.g. a μ_p = 0 scene run by the frictional law with μ_p = 0, and by the
@@ -11,7 +11,7 @@
 //   BM_sample    a sample step (all [measure] switches on) against a plain step
 //   BM_skin      Verlet skin scan (argument: skin in 1/100 D̄)
 //   BM_sort      spatial re-sorting at every rebuild (so also at the start) against none (arguments: N, 1 or 0)
-//   BM_threads   OpenMP force loop (arguments: N, threads), wall-clock rate
+//   BM_threads   OpenMP steps (arguments: N, threads), 100 steps per iteration, wall-clock rate
 // Prepared states are cached per (N, drive, μ_p, e), so each is sheared once per process.
 #include <benchmark/benchmark.h>
 
@@ -67,6 +67,7 @@ struct Setup {
   int sort_every = 0;
   int threads = 1;
   bool sample = false;
+  int batch = 1;  // plain steps per benchmark iteration, one Simulation::advance call
 };
 
 // Times steps of Simulation<Law, DriveT> on the prepared state of the scene in `u`.
@@ -85,8 +86,9 @@ void time_steps(benchmark::State& st, const Setup& u) {
   if constexpr (std::is_same_v<DriveT, RoughWalls>) drive.inertial_number = 0.012;
   else drive.control = LeesEdwards::BoxControl::fixed;
   Simulation<Law, DriveT> sim(s, law, drive, cp.zeta, u.skin, u.threads);
-  sim.set_sort_every(u.sort_every);
+  sim.set_sort_every(u.sort_every > 0 ? 1 : 0);  // re-sorting runs start in cell order (as run_shear)
   sim.initialize();
+  sim.set_sort_every(u.sort_every);
   ContactSample cs;
   LogHistogram pdf(48, 1e-6, 10);
   cs.want_sliding_velocity = cs.want_noise = true;
@@ -98,14 +100,16 @@ void time_steps(benchmark::State& st, const Setup& u) {
     if (u.sample) {
       cs.reset();
       sim.template step<true>(&cs);
+    } else if (u.batch > 1) {
+      sim.advance(u.batch);
     } else {
       sim.template step<false>();
     }
   }
-  st.counters["particle_steps_per_s"] =
-      benchmark::Counter(double(s.n_free) * double(st.iterations()), benchmark::Counter::kIsRate);
+  const double steps = double(st.iterations()) * (u.sample ? 1 : u.batch);
+  st.counters["particle_steps_per_s"] = benchmark::Counter(double(s.n_free) * steps, benchmark::Counter::kIsRate);
   st.counters["pairs"] = double(s.pairs.size());
-  st.counters["steps_per_rebuild"] = double(st.iterations()) / double(std::max<std::int64_t>(1, s.rebuilds - r0));
+  st.counters["steps_per_rebuild"] = steps / double(std::max<std::int64_t>(1, s.rebuilds - r0));
 }
 
 // --- specialisations, same physical scene, general vs specialised instantiation ---
@@ -141,8 +145,9 @@ void BM_skin(benchmark::State& st) {
 void BM_sort(benchmark::State& st) {
   time_steps<FrictionalDamped, LeesEdwards>(st, {.n = static_cast<int>(st.range(0)), .sort_every = static_cast<int>(st.range(1))});
 }
-void BM_threads(benchmark::State& st) {
-  time_steps<FrictionalDamped, LeesEdwards>(st, {.n = static_cast<int>(st.range(0)), .threads = static_cast<int>(st.range(1))});
+void BM_threads(benchmark::State& st) {  // as run_shear steps: runs of 100 steps, re-sort every 10th rebuild
+  time_steps<FrictionalDamped, LeesEdwards>(
+      st, {.n = static_cast<int>(st.range(0)), .sort_every = 10, .threads = static_cast<int>(st.range(1)), .batch = 100});
 }
 
 }  // namespace

@@ -164,7 +164,7 @@ const std::vector<Key>& key_table() {
     add("run", "skin", real([](Scene& s) -> double& { return s.run.skin; }, 0, 2, true, false),
         "Verlet-list skin [D̄]");
     add("run", "threads", int_key([](Scene& s) -> int& { return s.run.threads; }, 1, 256),
-        "OpenMP threads of the step, used from 2000 free disks up (smaller runs are serial); output deterministic for a given count");
+        "OpenMP threads of the step, used from 2000 free disks up (smaller runs are serial); output bit-identical for any count");
     add("run", "integrator",
         choice<IntegratorKind>([](Scene& s) -> IntegratorKind& { return s.run.integrator; },
                                {{"velocity-verlet", IntegratorKind::velocity_verlet}}),

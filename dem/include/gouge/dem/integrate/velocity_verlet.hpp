@@ -63,8 +63,8 @@ class Simulation {
   static constexpr bool damped = Contact::has_damping;
 
   // zeta: damping ratio from contact.restitution (η_n per pair from it and the reduced mass).
-  // threads > 1 needs a build with OpenMP (GOUGE_HAVE_OPENMP); results are deterministic for a
-  // given thread count, not identical across counts (summation order of the pair forces).
+  // threads > 1 needs a build with OpenMP (GOUGE_HAVE_OPENMP); the results are bit-identical
+  // for every thread count (steps_threaded).
   Simulation(RunState& state, Contact law, DriveT drive, double zeta, double skin, int threads = 1)
       : s_(state), law_(law), drive_(drive), zeta_(zeta), skin_(skin), threads_(threads) {
 #if !defined(GOUGE_HAVE_OPENMP)
