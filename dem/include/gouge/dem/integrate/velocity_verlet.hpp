@@ -134,8 +134,7 @@ class Simulation {
     double kxx = 0, kyy = 0;
     if constexpr (DriveT::needs_virial) {
       kinetic_blocks(0, n_free, u1);
-      kxx = sum_in_order(kin_x_);
-      kyy = sum_in_order(kin_y_);
+      sum_in_order(kin_x_, kin_y_, kxx, kyy);
     }
     finish_step(kxx, kyy);
     const auto t4 = clock::now();
@@ -269,14 +268,12 @@ class Simulation {
         if (t == 0) {
           if constexpr (!Sample) {
             if constexpr (DriveT::needs_virial) {
-              w_xx_ = sum_in_order(block_wx_);  // the serial loop's block sums, in its order
-              w_yy_ = sum_in_order(block_wy_);
+              sum_in_order(block_wx_, block_wy_, w_xx_, w_yy_);  // the serial loop's block sums, in its order
             }
           }
           double kxx = 0, kyy = 0;
           if constexpr (DriveT::needs_virial) {
-            kxx = sum_in_order(kin_x_);
-            kyy = sum_in_order(kin_y_);
+            sum_in_order(kin_x_, kin_y_, kxx, kyy);
           }
           const auto t3 = clock::now();
           finish_step(kxx, kyy);
@@ -483,10 +480,15 @@ class Simulation {
     }
   }
 
-  static double sum_in_order(const std::vector<double>& v) {
-    double sum = 0;
-    for (double x : v) sum += x;
-    return sum;
+  // sx = Σ x[b], sy = Σ y[b] in index order, from 0 (two chains in one loop: half the latency)
+  static void sum_in_order(const std::vector<double>& x, const std::vector<double>& y, double& sx, double& sy) {
+    double a = 0, b = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      a += x[k];
+      b += y[k];
+    }
+    sx = a;
+    sy = b;
   }
 
   void finish_step(double kxx, double kyy) {
