@@ -177,7 +177,7 @@ class Simulation {
   //  - a sample step's pairs run on thread 0 alone, by the serial sampling loop (rare steps).
   // The ranges follow the threads' measured speeds (adapt_split, after each call), so that a
   // core slowed by the host does not hold the other one back; the results do not depend on it.
-  // Five SpinBarrier waits per step (four more in a rebuilding one). Timers: "force" also holds
+  // Five SpinBarrier waits per step (two more in a rebuilding one). Timers: "force" also holds
   // the force gather and the second kick.
   template <bool Sample, class OnStep>
   void steps_threaded(std::int64_t count, ContactSample* sample, OnStep&& on_step) {
