@@ -1020,6 +1020,8 @@ class Simulation {
     if constexpr (vector_pair_loop) {
       alignas(64) int bRare[pair_block];
       int n_rare = 0;
+      // the stores are written out here and again in the scalar loops on purpose: with a shared
+      // lambda g++ 12 no longer vectorises this loop (13.5 against 25–32·10⁶ p-steps/s)
 #pragma omp simd reduction(+ : n_rare)
       for (std::size_t q = 0; q < nb; ++q) {
         const std::size_t k = kb + q;
