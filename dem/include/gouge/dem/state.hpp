@@ -51,7 +51,8 @@ struct RunState {
   double wall_drag = 0;        // preparation only: viscous drag on the top wall [sqrt(ρ p)]
 
   // --- Lees–Edwards barostat (pressure control) ---
-  double sigma_yy_last = 0;    // σ_yy (contact + kinetic) of the last step, fed to the barostat
+  double sigma_yy_last = 0;    // σ_yy (contact + kinetic) of the last step that summed it: every
+                               // step under box control (barostat, compression), else sample steps
   double sigma_xx_last = 0;
 
   // --- contacts and neighbour list ---

@@ -28,7 +28,7 @@ namespace gouge::dem {
 
 struct LeesEdwards {
   static constexpr bool periodic_y = true;
-  static constexpr bool needs_virial = true;  // barostat / compression read σ every step
+  static constexpr bool needs_virial = true;  // σ of a step: barostat, compression, samples
   enum class BoxControl { fixed, barostat_y, compress_iso };
 
   BoxControl control = BoxControl::fixed;
@@ -99,6 +99,9 @@ struct LeesEdwards {
       if (s.y[a] >= s.L_y) s.y[a] -= s.L_y;
     }
   }
+
+  // the box control reads σ of every step (sigma_*_last); fixed boxes need it at samples only
+  bool stress_feedback() const { return control != BoxControl::fixed; }
 
   AffineFlow flow(const RunState& s) const { return {-s.gammadot * 0.5 * s.L_y, s.gammadot}; }
   ImageGeometry geometry(const RunState& s) const { return {s.L_x, s.L_y, s.le_offset, true}; }

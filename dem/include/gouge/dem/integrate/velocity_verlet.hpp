@@ -132,11 +132,12 @@ class Simulation {
     const AffineFlow u1 = drive_.flow(s);
     half_kick_range(0, n_free);
     double kxx = 0, kyy = 0;
-    if constexpr (DriveT::needs_virial) {
+    const bool stress = stress_wanted<Sample>();
+    if (stress) {
       kinetic_blocks(0, n_free, u1);
       sum_in_order(kin_x_, kin_y_, kxx, kyy);
     }
-    finish_step(kxx, kyy);
+    finish_step(stress, kxx, kyy);
     const auto t4 = clock::now();
     timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
     timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
@@ -261,22 +262,20 @@ class Simulation {
         b0 = clock::now();
         if constexpr (!Sample) gather_range(a0, a1);
         half_kick_range(a0, f1);
-        if constexpr (DriveT::needs_virial) kinetic_blocks(a0, f1, u1);
+        if (stress_wanted<Sample>()) kinetic_blocks(a0, f1, u1);
         b1 = clock::now();
         mine.busy += std::chrono::duration<double>(b1 - b0).count();
         barrier.arrive_and_wait();
         if (t == 0) {
-          if constexpr (!Sample) {
-            if constexpr (DriveT::needs_virial) {
-              sum_in_order(block_wx_, block_wy_, w_xx_, w_yy_);  // the serial loop's block sums, in its order
-            }
-          }
+          const bool stress = stress_wanted<Sample>();
           double kxx = 0, kyy = 0;
-          if constexpr (DriveT::needs_virial) {
+          if (stress) {
+            // the serial loop's block sums, in its order (a sample step has its own w_xx_, w_yy_)
+            if constexpr (!Sample) sum_in_order(block_wx_, block_wy_, w_xx_, w_yy_);
             sum_in_order(kin_x_, kin_y_, kxx, kyy);
           }
           const auto t3 = clock::now();
-          finish_step(kxx, kyy);
+          finish_step(stress, kxx, kyy);
           const auto t4 = clock::now();
           timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
           timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
@@ -491,11 +490,19 @@ class Simulation {
     sy = b;
   }
 
-  void finish_step(double kxx, double kyy) {
+  // The stress of the step (sigma_*_last) is summed only where something reads it: the box
+  // control (barostat, compression) on every step, else sample steps only.
+  template <bool Sample>
+  bool stress_wanted() const {
+    if constexpr (!DriveT::needs_virial) return false;
+    else return Sample || drive_.stress_feedback();
+  }
+
+  void finish_step(bool stress, double kxx, double kyy) {
     RunState& s = s_;
     const double dt = law_.dt;
     drive_.end_step(s, dt);
-    if constexpr (DriveT::needs_virial) {
+    if (stress) {
       const double A = drive_.area(s);
       s.sigma_xx_last = (w_xx_ + kxx) / A;
       s.sigma_yy_last = (w_yy_ + kyy) / A;
