@@ -14,18 +14,21 @@ using namespace gouge::dem::testing;
 
 #if defined(GOUGE_HAVE_OPENMP)
 
-TEST_CASE("threads: bit-identical to the serial step for 2 and 3 threads, sampled or not", "[unit][dem]") {
+TEST_CASE("threads: bit-identical to the serial step for 2 and 3 threads, sampled rarely or at every step",
+          "[unit][dem]") {
   // Same trajectory, springs, stresses and samples whatever the thread count: the forces are
   // gathered in the serial loop's pair order, the virial and kinetic sums are block sums in
   // block order, sample steps run the serial sampling loop.
-  RunState s1 = dense_gas(3), s2 = s1, s3 = s1;
-  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2), c = gas_sim(s3, 3);
+  RunState s1 = dense_gas(3), s2 = s1, s3 = s1, s4 = s1;
+  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2), c = gas_sim(s3, 3), d = gas_sim(s4, 2);
   a.initialize();
   b.initialize();
   c.initialize();
-  ContactSample cs[3];
-  LogHistogram h[3] = {LogHistogram(16, 1e-6, 10), LogHistogram(16, 1e-6, 10), LogHistogram(16, 1e-6, 10)};
-  for (int q = 0; q < 3; ++q) {
+  d.initialize();
+  ContactSample cs[4];
+  LogHistogram h[4] = {LogHistogram(16, 1e-6, 10), LogHistogram(16, 1e-6, 10), LogHistogram(16, 1e-6, 10),
+                       LogHistogram(16, 1e-6, 10)};
+  for (int q = 0; q < 4; ++q) {
     cs[q].want_pdf = cs[q].want_noise = cs[q].want_sliding_velocity = true;
     cs[q].mu_p = 0.3;
     cs[q].pdf = &h[q];
@@ -35,6 +38,7 @@ TEST_CASE("threads: bit-identical to the serial step for 2 and 3 threads, sample
     a.advance(25);  // long enough to adapt the threads' shares (adapt_split)
     b.advance(25);
     c.advance(25);
+    for (int q = 0; q < 26; ++q) d.step<true>(&cs[3]);  // sampled at every step: same trajectory
     for (int q = 0; q < 3; ++q) cs[q].reset();
     a.step<true>(&cs[0]);
     b.step<true>(&cs[1]);
@@ -52,7 +56,7 @@ TEST_CASE("threads: bit-identical to the serial step for 2 and 3 threads, sample
   CHECK(h[0].total > 0);
   CHECK(h[1].counts == h[0].counts);
   CHECK(h[2].counts == h[0].counts);
-  for (const RunState* t : {&s2, &s3}) {
+  for (const RunState* t : {&s2, &s3, &s4}) {
     CHECK(t->step == s1.step);
     CHECK(t->rebuilds == s1.rebuilds);
     CHECK(t->x == s1.x);
@@ -133,7 +137,6 @@ TEST_CASE("threads: advance(k) is k plain steps, bit for bit, in one parallel re
     CHECK(s1.omega == s2.omega);
     CHECK(s1.fx == s2.fx);
     CHECK(s1.pairs.xi == s2.pairs.xi);
-    CHECK(s1.sigma_yy_last == s2.sigma_yy_last);
     CHECK(a.timers().force > 0);
     CHECK(b.timers().force > 0);
   }

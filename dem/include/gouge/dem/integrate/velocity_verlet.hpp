@@ -667,8 +667,8 @@ class Simulation {
   }
 
   // After the pair list changed (rebuild, re-sort): sizes of the per-pair arrays, the pair ranges
-  // and the incidence of each disk as the second disk j of a pair (pair indices in ascending
-  // order, by a counting sort).
+  // and each disk's incidence list (its pairs in ascending order with the sign of its role, by a
+  // counting sort) for gather_range.
   void threads_pairs_changed() {
     const VerletList& L = s_.pairs;
     const std::size_t np = L.size(), n = static_cast<std::size_t>(s_.n_total());
