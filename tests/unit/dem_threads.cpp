@@ -6,6 +6,10 @@
 #include <numbers>
 #include <random>
 
+#if defined(GOUGE_HAVE_OPENMP)
+#include <omp.h>
+#endif
+
 #include "dem_helpers.hpp"
 #include "gouge/dem/prepare/placement.hpp"
 
@@ -140,5 +144,30 @@ TEST_CASE("threads: advance(k) is k plain steps, bit for bit, in one parallel re
     CHECK(a.timers().force > 0);
     CHECK(b.timers().force > 0);
   }
+}
+TEST_CASE("threads: a run given fewer threads than it asks for (nested region) steps serially, same bits",
+          "[unit][dem]") {
+  // Inside an active parallel region with one active level allowed, OpenMP gives the run's own
+  // region a single thread; the spin barrier must not wait for the second one.
+  RunState s1 = dense_gas(5), s2 = s1;
+  s1.gammadot = s2.gammadot = 1.0;
+  GasSim a = gas_sim(s1, 1), b = gas_sim(s2, 2);
+  a.initialize();
+  b.initialize();
+  a.advance(200);
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+  {
+    if (omp_get_thread_num() == 0) b.advance(200);
+  }
+  omp_set_max_active_levels(levels);
+  CHECK(s2.step == s1.step);
+  CHECK(s2.x == s1.x);
+  CHECK(s2.vx == s1.vx);
+  CHECK(s2.pairs.xi == s1.pairs.xi);
+  b.advance(50);  // and two threads again afterwards
+  a.advance(50);
+  CHECK(s2.x == s1.x);
 }
 #endif

@@ -190,99 +190,115 @@ class Simulation {
     SpinBarrier barrier(T);
     clock::time_point t0, t1, t2;  // thread 0's
     AffineFlow u, u1;              // written by thread 0, read by all after a barrier
+    bool short_team = false;
 #pragma omp parallel num_threads(T) proc_bind(spread)
     {
       const int t = omp_get_thread_num();
-      ThreadSlot& mine = slots_[t];
-      mine.busy = 0;
-      for (std::int64_t q = 0; q < count; ++q) {
-        if (t == 0) {
-          t0 = clock::now();
-          drive_.begin_step(s, dt);
-          drive_.after_half_kick(s, dt);  // drive-controlled disks only: independent of the free disks' kick
-          u = drive_.flow(s);
-        }
-        barrier.arrive_and_wait();
-        const int a0 = split_[t], a1 = split_[t + 1], f1 = std::min(a1, n_free);
-        auto b0 = clock::now();
-        half_kick_range(a0, f1);
-        mine.max_d2 = drift_range(a0, a1, u);
-        if constexpr (damped || Sample) predict_range(a0, a1);
-        surface_speeds(a0, a1);  // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
-        // F(t) stays until the pair phase: a rebuild's wrap may have to predict again
-        auto b1 = clock::now();
-        mine.busy += std::chrono::duration<double>(b1 - b0).count();
-        barrier.arrive_and_wait();
-        if (t == 0) {
-          drive_.after_drift(s, dt, r_cut_);
-          t1 = clock::now();
-          double max_d2 = 0;
-          for (int q2 = 0; q2 < T; ++q2) max_d2 = std::max(max_d2, slots_[q2].max_d2);
-          need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
+      // OpenMP may give fewer threads than asked (a nested region, a thread limit): the spin
+      // barrier would wait for ever, so the steps run serially instead (the same bits)
+      if (omp_get_num_threads() != T) {
+        if (t == 0) short_team = true;
+      } else {
+        ThreadSlot& mine = slots_[t];
+        mine.busy = 0;
+        for (std::int64_t q = 0; q < count; ++q) {
+          if (t == 0) {
+            t0 = clock::now();
+            drive_.begin_step(s, dt);
+            drive_.after_half_kick(s, dt);  // drive-controlled disks only: independent of the free disks' kick
+            u = drive_.flow(s);
+          }
+          barrier.arrive_and_wait();
+          const int a0 = split_[t], a1 = split_[t + 1], f1 = std::min(a1, n_free);
+          auto b0 = clock::now();
+          half_kick_range(a0, f1);
+          mine.max_d2 = drift_range(a0, a1, u);
+          if constexpr (damped || Sample) predict_range(a0, a1);
+          surface_speeds(a0, a1);  // ω(t+dt/2) is final (a re-sort in the rebuild permutes wr_ too)
+          // F(t) stays until the pair phase: a rebuild's wrap may have to predict again
+          auto b1 = clock::now();
+          mine.busy += std::chrono::duration<double>(b1 - b0).count();
+          barrier.arrive_and_wait();
+          if (t == 0) {
+            drive_.after_drift(s, dt, r_cut_);
+            t1 = clock::now();
+            double max_d2 = 0;
+            for (int q2 = 0; q2 < T; ++q2) max_d2 = std::max(max_d2, slots_[q2].max_d2);
+            need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
+            if (need_rebuild_) {
+              rebuild_begin(damped || Sample);
+            } else {
+              t2 = clock::now();
+              if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+              u1 = drive_.flow(s);
+            }
+          }
+          barrier.arrive_and_wait();
           if (need_rebuild_) {
-            rebuild_begin(damped || Sample);
+            // candidate search split over the threads; concatenated in thread order it is the
+            // serial search's output, so the list does not depend on the thread count
+            candidates_of_rows(mine.cand, grid_, s.x, s.y, s.radius, drive_.geometry(s), skin_, s.n_free, a0, a1);
+            barrier.arrive_and_wait();
+            if (t == 0) {
+              cand_.clear();
+              for (int q2 = 0; q2 < T; ++q2) cand_.insert(cand_.end(), slots_[q2].cand.begin(), slots_[q2].cand.end());
+              rebuild_end(cand_);
+              threads_pairs_changed();
+              t2 = clock::now();
+              if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+              u1 = drive_.flow(s);
+            }
+            barrier.arrive_and_wait();
+          }
+          b0 = clock::now();
+          if constexpr (Sample) {
+            if (t == 0) {
+              double wxx = 0, wyy = 0;
+              clear_forces_range(0, s.n_total());
+              accumulate_range<true>(0, s.pairs.size(), s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, sample);
+              w_xx_ = sample->w_xx = wxx;
+              w_yy_ = sample->w_yy = wyy;
+            }
           } else {
-            t2 = clock::now();
-            if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-            u1 = drive_.flow(s);
+            store_pair_forces(pair_split_[t], pair_split_[t + 1]);
           }
-        }
-        barrier.arrive_and_wait();
-        if (need_rebuild_) {
-          // candidate search split over the threads; concatenated in thread order it is the
-          // serial search's output, so the list does not depend on the thread count
-          candidates_of_rows(mine.cand, grid_, s.x, s.y, s.radius, drive_.geometry(s), skin_, s.n_free, a0, a1);
+          b1 = clock::now();
+          mine.busy += std::chrono::duration<double>(b1 - b0).count();
+          barrier.arrive_and_wait();
+          b0 = clock::now();
+          if constexpr (!Sample) gather_range(a0, a1);
+          half_kick_range(a0, f1);
+          if (stress_wanted<Sample>()) kinetic_blocks(a0, f1, u1);
+          b1 = clock::now();
+          mine.busy += std::chrono::duration<double>(b1 - b0).count();
           barrier.arrive_and_wait();
           if (t == 0) {
-            cand_.clear();
-            for (int q2 = 0; q2 < T; ++q2) cand_.insert(cand_.end(), slots_[q2].cand.begin(), slots_[q2].cand.end());
-            rebuild_end(cand_);
-            threads_pairs_changed();
-            t2 = clock::now();
-            if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-            u1 = drive_.flow(s);
+            const bool stress = stress_wanted<Sample>();
+            double kxx = 0, kyy = 0;
+            if (stress) {
+              // the serial loop's block sums, in its order (a sample step has its own w_xx_, w_yy_)
+              if constexpr (!Sample) sum_in_order(block_wx_, block_wy_, w_xx_, w_yy_);
+              sum_in_order(kin_x_, kin_y_, kxx, kyy);
+            }
+            const auto t3 = clock::now();
+            finish_step(stress, kxx, kyy);
+            const auto t4 = clock::now();
+            timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
+            timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
+            timers_.force += std::chrono::duration<double>(t3 - t2).count();
+            on_step();
           }
-          barrier.arrive_and_wait();
-        }
-        b0 = clock::now();
-        if constexpr (Sample) {
-          if (t == 0) {
-            double wxx = 0, wyy = 0;
-            clear_forces_range(0, s.n_total());
-            accumulate_range<true>(0, s.pairs.size(), s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, sample);
-            w_xx_ = sample->w_xx = wxx;
-            w_yy_ = sample->w_yy = wyy;
-          }
-        } else {
-          store_pair_forces(pair_split_[t], pair_split_[t + 1]);
-        }
-        b1 = clock::now();
-        mine.busy += std::chrono::duration<double>(b1 - b0).count();
-        barrier.arrive_and_wait();
-        b0 = clock::now();
-        if constexpr (!Sample) gather_range(a0, a1);
-        half_kick_range(a0, f1);
-        if (stress_wanted<Sample>()) kinetic_blocks(a0, f1, u1);
-        b1 = clock::now();
-        mine.busy += std::chrono::duration<double>(b1 - b0).count();
-        barrier.arrive_and_wait();
-        if (t == 0) {
-          const bool stress = stress_wanted<Sample>();
-          double kxx = 0, kyy = 0;
-          if (stress) {
-            // the serial loop's block sums, in its order (a sample step has its own w_xx_, w_yy_)
-            if constexpr (!Sample) sum_in_order(block_wx_, block_wy_, w_xx_, w_yy_);
-            sum_in_order(kin_x_, kin_y_, kxx, kyy);
-          }
-          const auto t3 = clock::now();
-          finish_step(stress, kxx, kyy);
-          const auto t4 = clock::now();
-          timers_.integrate += std::chrono::duration<double>((t1 - t0) + (t4 - t3)).count();
-          timers_.neighbors += std::chrono::duration<double>(t2 - t1).count();
-          timers_.force += std::chrono::duration<double>(t3 - t2).count();
-          on_step();
         }
       }
+    }
+    if (short_team) {
+      threads_ = 1;
+      for (std::int64_t q = 0; q < count; ++q) {
+        step<Sample>(sample);
+        on_step();
+      }
+      threads_ = T;
+      return;
     }
     if (count >= adapt_min_steps) adapt_split();
   }
