@@ -190,6 +190,11 @@ class Simulation {
     SpinBarrier barrier(T);
     clock::time_point t0, t1, t2;  // thread 0's
     AffineFlow u, u1;              // written by thread 0, read by all after a barrier
+    auto list_ready = [&] {        // thread 0, once the list is valid for this step
+      t2 = clock::now();
+      if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+      u1 = drive_.flow(s);
+    };
     bool short_team = false;
 #pragma omp parallel num_threads(T) proc_bind(spread)
     {
@@ -225,13 +230,8 @@ class Simulation {
             double max_d2 = 0;
             for (int q2 = 0; q2 < T; ++q2) max_d2 = std::max(max_d2, slots_[q2].max_d2);
             need_rebuild_ = s.rebuild_requested || 2 * std::sqrt(max_d2) + s.affine_budget >= skin_;
-            if (need_rebuild_) {
-              rebuild_begin(damped || Sample);
-            } else {
-              t2 = clock::now();
-              if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-              u1 = drive_.flow(s);
-            }
+            if (need_rebuild_) rebuild_begin(damped || Sample);
+            else list_ready();
           }
           barrier.arrive_and_wait();
           if (need_rebuild_) {
@@ -244,21 +244,13 @@ class Simulation {
               for (int q2 = 0; q2 < T; ++q2) cand_.insert(cand_.end(), slots_[q2].cand.begin(), slots_[q2].cand.end());
               rebuild_end(cand_);
               threads_pairs_changed();
-              t2 = clock::now();
-              if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
-              u1 = drive_.flow(s);
+              list_ready();
             }
             barrier.arrive_and_wait();
           }
           b0 = clock::now();
           if constexpr (Sample) {
-            if (t == 0) {
-              double wxx = 0, wyy = 0;
-              clear_forces_range(0, s.n_total());
-              accumulate_range<true>(0, s.pairs.size(), s.fx.data(), s.fy.data(), s.torque.data(), wxx, wyy, sample);
-              w_xx_ = sample->w_xx = wxx;
-              w_yy_ = sample->w_yy = wyy;
-            }
+            if (t == 0) compute_forces<true>(sample);  // the serial sampling loop
           } else {
             store_pair_forces(pair_split_[t], pair_split_[t + 1]);
           }
@@ -326,10 +318,10 @@ class Simulation {
   // again from the shifted v_x and F(t), as the serial step (which wraps before it predicts)
   // makes it (tests/unit/dem_threads.cpp).
   void rebuild_begin(bool predicted = false) {
-    const bool shift_prediction = DriveT::periodic_y && predicted;
-    if (shift_prediction) wrap_vx_ = s_.vx;
+    const bool repredict = DriveT::periodic_y && predicted;
+    if (repredict) wrap_vx_ = s_.vx;
     drive_.wrap(s_);
-    if (shift_prediction) {  // predict_range's arithmetic again, from the shifted v_x and F(t)
+    if (repredict) {  // predict_range's arithmetic again, from the shifted v_x and F(t)
       const double hdt = 0.5 * law_.dt;
       for (int a = 0; a < s_.n_total(); ++a)
         if (s_.vx[a] != wrap_vx_[a]) vpx_[a] = s_.vx[a] + hdt * s_.fx[a] * s_.inv_mass[a];
@@ -1040,11 +1032,21 @@ class Simulation {
                                            std::size_t kb, std::size_t nb, double* __restrict bFx,
                                            double* __restrict bFy, double* __restrict bFt, double* __restrict bWx,
                                            double* __restrict bWy, int* __restrict bTouch) {
+    auto scalar = [&](std::size_t q) {  // the scalar form of pair kb + q (not used in the simd loop)
+      const std::size_t k = kb + q;
+      const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
+      bFx[q] = p.Fx;
+      bFy[q] = p.Fy;
+      bFt[q] = p.touching ? p.f_t : 0.0;
+      bWx[q] = p.Fx * p.dx;
+      bWy[q] = p.Fy * p.dy;
+      bTouch[q] = p.touching;
+    };
     if constexpr (vector_pair_loop) {
       alignas(64) int bRare[pair_block];
       int n_rare = 0;
-      // the stores are written out here and again in the scalar loops on purpose: with a shared
-      // lambda g++ 12 no longer vectorises this loop (13.5 against 25–32·10⁶ p-steps/s)
+      // the stores are written out here and again in `scalar` on purpose: with a lambda shared
+      // with this loop g++ 12 no longer vectorises it (13.5 against 25–32·10⁶ p-steps/s)
 #pragma omp simd reduction(+ : n_rare)
       for (std::size_t q = 0; q < nb; ++q) {
         const std::size_t k = kb + q;
@@ -1059,27 +1061,10 @@ class Simulation {
         n_rare += p.rare;
       }
       if (n_rare == 0) return;
-      for (std::size_t q = 0; q < nb; ++q) {
-        if (!bRare[q]) continue;
-        const std::size_t k = kb + q;
-        const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
-        bFx[q] = p.Fx;
-        bFy[q] = p.Fy;
-        bFt[q] = p.f_t;
-        bWx[q] = p.Fx * p.dx;
-        bWy[q] = p.Fy * p.dy;
-      }
+      for (std::size_t q = 0; q < nb; ++q)
+        if (bRare[q]) scalar(q);  // a rare pair touches: its flag stays
     } else {
-      for (std::size_t q = 0; q < nb; ++q) {
-        const std::size_t k = kb + q;
-        const PairResult p = pair_force<false>(in, k, pi[k], pj[k], false);
-        bFx[q] = p.Fx;
-        bFy[q] = p.Fy;
-        bFt[q] = p.touching ? p.f_t : 0.0;
-        bWx[q] = p.Fx * p.dx;
-        bWy[q] = p.Fy * p.dy;
-        bTouch[q] = p.touching;
-      }
+      for (std::size_t q = 0; q < nb; ++q) scalar(q);
     }
   }
 
