@@ -12,11 +12,18 @@
 //   BM_skin      Verlet skin scan (argument: skin in 1/100 D̄)
 //   BM_sort      spatial re-sorting at every rebuild (so also at the start) against none (arguments: N, 1 or 0)
 //   BM_threads   OpenMP steps (arguments: N, threads), 100 steps per iteration, wall-clock rate
+//   BM_capacity  the machine's two-core capacity at that moment: two independent serial runs of
+//                BM_threads/N/1's scene side by side in two threads (argument: N), their summed
+//                rate — the ceiling for BM_threads/N/2, measured in the same process
 // Prepared states are cached per (N, drive, μ_p, e), so each is sheared once per process.
 #include <benchmark/benchmark.h>
+#if defined(GOUGE_HAVE_OPENMP)
+#include <omp.h>
+#endif
 
 #include <map>
 #include <numbers>
+#include <thread>
 #include <tuple>
 
 #include "gouge/dem/boundary/lees_edwards.hpp"
@@ -70,10 +77,10 @@ struct Setup {
   int batch = 1;  // plain steps per benchmark iteration, one Simulation::advance call
 };
 
-// Times steps of Simulation<Law, DriveT> on the prepared state of the scene in `u`.
+// Simulation<Law, DriveT> of the scene in `u` on `s` (a copy of its prepared state), with its
+// initial forces.
 template <class Law, class DriveT>
-void time_steps(benchmark::State& st, const Setup& u) {
-  RunState s = prepared(u.n, u.mode, u.mu_p, u.e);
+Simulation<Law, DriveT> make_simulation(RunState& s, const Setup& u) {
   const double d_small = 2.0 / (1.0 + 1.4);
   const double m = std::numbers::pi * d_small * d_small / 4;
   const auto cp = normal_contact_parameters(1e-3, u.e, m, m);
@@ -89,6 +96,14 @@ void time_steps(benchmark::State& st, const Setup& u) {
   sim.set_sort_every(u.sort_every > 0 ? 1 : 0);  // re-sorting runs start in cell order (as run_shear)
   sim.initialize();
   sim.set_sort_every(u.sort_every);
+  return sim;
+}
+
+// Times steps of Simulation<Law, DriveT> on the prepared state of the scene in `u`.
+template <class Law, class DriveT>
+void time_steps(benchmark::State& st, const Setup& u) {
+  RunState s = prepared(u.n, u.mode, u.mu_p, u.e);
+  Simulation<Law, DriveT> sim = make_simulation<Law, DriveT>(s, u);
   ContactSample cs;
   LogHistogram pdf(48, 1e-6, 10);
   cs.want_sliding_velocity = cs.want_noise = true;
@@ -149,6 +164,26 @@ void BM_threads(benchmark::State& st) {  // as run_shear steps: runs of 100 step
   time_steps<FrictionalDamped, LeesEdwards>(
       st, {.n = static_cast<int>(st.range(0)), .sort_every = 10, .threads = static_cast<int>(st.range(1)), .batch = 100});
 }
+void BM_capacity(benchmark::State& st) {  // BM_threads/N/1 twice at once, each on its own state
+  const Setup u{.n = static_cast<int>(st.range(0)), .sort_every = 10, .threads = 1, .batch = 100};
+  RunState s0 = prepared(u.n, u.mode, u.mu_p, u.e), s1 = s0;
+  auto sim0 = make_simulation<FrictionalDamped, LeesEdwards>(s0, u);
+  auto sim1 = make_simulation<FrictionalDamped, LeesEdwards>(s1, u);
+  for (auto _ : st) {
+#if defined(GOUGE_HAVE_OPENMP)
+    // a bound team, as the threaded step's (a thread started per batch would begin on the
+    // first one's core and take milliseconds to move)
+#pragma omp parallel num_threads(2) proc_bind(spread)
+    (omp_get_thread_num() == 0 ? sim0 : sim1).advance(u.batch);
+#else
+    std::thread other([&] { sim1.advance(u.batch); });
+    sim0.advance(u.batch);
+    other.join();
+#endif
+  }
+  const double steps = double(st.iterations()) * u.batch;
+  st.counters["particle_steps_per_s"] = benchmark::Counter(2.0 * double(s0.n_free) * steps, benchmark::Counter::kIsRate);
+}
 
 }  // namespace
 
@@ -165,4 +200,5 @@ BENCHMARK(BM_sample_on)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_skin)->ArgsProduct({{1000}, {10, 15, 20, 30, 40}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sort)->ArgsProduct({{1000, 10000}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_threads)->ArgsProduct({{1000, 4000, 10000}, {1, 2}})->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_capacity)->Arg(4000)->Arg(10000)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
