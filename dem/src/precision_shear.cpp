@@ -60,6 +60,15 @@ Setup make_setup(const RunState& s, const ShearStudyConfig& c, double dt_over_tc
   return u;
 }
 
+// The walls drive of the study at p = 1, started without the preparation's wall drag.
+RoughWalls study_drive(RunState& s, const ShearStudyConfig& c) {
+  RoughWalls drive;
+  drive.inertial_number = c.inertial_number;
+  drive.p_target = 1.0;
+  s.wall_drag = 0;
+  return drive;
+}
+
 // Stored energy and the powers of the continuous model, evaluated on the state at a full step.
 struct Budget {
   double energy = 0;       // kinetic + top wall + ½k_n h² + ½k_t ξ²
@@ -157,11 +166,7 @@ RunState prepare_steady_state(const ShearStudyConfig& cfg) {
 ShearMeasurement measure_shear(const RunState& steady, const ShearStudyConfig& cfg, double dt_over_tc) {
   RunState s = steady;
   const Setup u = make_setup(s, cfg, dt_over_tc);
-  RoughWalls drive;
-  drive.inertial_number = cfg.inertial_number;
-  drive.p_target = 1.0;
-  s.wall_drag = 0;
-  Simulation<FrictionalDamped, RoughWalls> sim(s, u.law, drive, u.small.zeta, 0.3);
+  Simulation<FrictionalDamped, RoughWalls> sim(s, u.law, study_drive(s, cfg), u.small.zeta, 0.3);
   sim.initialize();
   const double dt = u.law.dt;
   ShearMeasurement out;
@@ -233,13 +238,9 @@ ShearMeasurement measure_shear(const RunState& steady, const ShearStudyConfig& c
 StabilityProbe shear_probe(const RunState& steady, const ShearStudyConfig& cfg, double dt_over_tc, double strain) {
   RunState s = steady;
   const Setup u = make_setup(s, cfg, dt_over_tc);
-  RoughWalls drive;
-  drive.inertial_number = cfg.inertial_number;
-  drive.p_target = 1.0;
-  s.wall_drag = 0;
   StabilityProbe p;
   p.dt_over_tc = dt_over_tc;
-  Simulation<FrictionalDamped, RoughWalls> sim(s, u.law, drive, u.small.zeta, 0.3);
+  Simulation<FrictionalDamped, RoughWalls> sim(s, u.law, study_drive(s, cfg), u.small.zeta, 0.3);
   try {
     sim.initialize();
     const double strain0 = s.strain;
