@@ -7,7 +7,7 @@
 // configuration — box control mode, target I — which run_shear derives from the scene and the
 // phase of the run; scratch arrays of one step; timers.)
 //
-// Units (DESIGN.md): lengths D̄, masses ρ D̄², time D̄ sqrt(ρ/p), forces p D̄ (2D: force per
+// Units (docs/design.md): lengths D̄, masses ρ D̄², time D̄ sqrt(ρ/p), forces p D̄ (2D: force per
 // length), velocities sqrt(p/ρ).
 //
 // Layout: indices [0, n_free) are free disks; [n_free, n_free + n_bottom) the bottom wall's

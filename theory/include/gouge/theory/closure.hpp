@@ -2,7 +2,7 @@
 // Mean-field closure for mechanical noise (paper, "Microscopic description of mechanical
 // noise"): Eq. 4  R = C_R Q L² s²,  Eq. 5  L_T = C_L/χ  with L = L_T,  and Eq. 8 in the SI's
 // form  χ − χ_c = ½ C_χ R^{(1+θ_s)/2};  δf = R^{1/2} (Eqs. 6, 12).  s = I/Δ^{1/4}.
-// All quantities dimensionless (units of DESIGN.md: D̄ = ρ = p = 1, so I = γ̇ and Δ = 1/k_n).
+// All quantities dimensionless (units of docs/design.md: D̄ = ρ = p = 1, so I = γ̇ and Δ = 1/k_n).
 // Q enters only through Q s², i.e. Δ → Δ/Q² (footnote to Eqs. 9–12). For χ_c = 0 the
 // solution is the power law of Eqs. 9–12: χ ~ s^α, L_T ~ s^{−α}, R ~ s^γ, δf ~ s^β.
 // χ is a fraction of contacts only while χ ≤ 1; the scaling theory is solved as written

@@ -5,7 +5,7 @@
 // For χ_c = 0 this is Eq. 13, R_tot = C Q R_tot^{−1−θ_s} s² + C_ext V²/Δ², C = 4 C_R C_L²/C_χ².
 // V = sqrt(E_e/(½ k_n D̄²)) is the dimensionless vibration amplitude (a length / D̄).
 // The crossover I† ~ V^{2+θ_s} Δ^{−7/4−θ_s} Q^{−1/2} is where the noiseless R (χ_c = 0)
-// equals R_ext.  Dimensionless; units as in DESIGN.md.
+// equals R_ext.  Dimensionless; units as in docs/design.md.
 #include "gouge/theory/closure.hpp"
 #include "gouge/theory/solver.hpp"
 

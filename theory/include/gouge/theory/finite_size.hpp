@@ -3,7 +3,7 @@
 //   χ² (χ − χ_c)^{2/(1+θ_s)} = C Q s²,   s = I/Δ^{1/4}.
 // It is the closure (Eqs. 4, 5, 8 with χ_c > 0) with R eliminated: C equals
 // (½C_χ)^{2/(1+θ_s)} C_R C_L² there. χ saturates at χ_c for s → 0 and follows
-// Eq. 9 (χ ~ s^α) once χ ≫ χ_c. Dimensionless; units as in DESIGN.md.
+// Eq. 9 (χ ~ s^α) once χ ≫ χ_c. Dimensionless; units as in docs/design.md.
 #include "gouge/theory/solver.hpp"
 
 namespace gouge::theory {

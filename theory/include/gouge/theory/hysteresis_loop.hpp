@@ -3,7 +3,7 @@
 // pressure) is ramped linearly from μ_min up to μ_max and back, `cycles` times, at |dμ_app/dt|
 // = rate. The inertial number relaxes as
 //     τ dI/dt = μ_app(t) − μ(I)            (μ(I): Eq. 2, a FrictionLaw),
-// a layer's momentum balance with τ ~ H² for a layer H grains thick (units of DESIGN.md:
+// a layer's momentum balance with τ ~ H² for a layer H grains thick (units of docs/design.md:
 // time in D̄ sqrt(ρ/p), so I = γ̇). At rest (I = 0) the packing stays static until μ_app
 // exceeds μ(0⁺) ("start" event); flowing, it stops when I returns to 0 with μ_app below
 // μ(0⁺) ("stop" event). Integrated with Boost.Odeint's dense-output Dormand–Prince 5(4)

@@ -1,7 +1,7 @@
 #pragma once
 // Normal contact parameters of the linear spring–dashpot law, f_N = k_n h + η_n ḣ (never
 // attractive), from the scene's Δ and e and the pair's masses.
-//   k_n = p/Δ (= 1/Δ in gouge units, DESIGN.md);
+//   k_n = p/Δ (= 1/Δ in gouge units, docs/design.md);
 //   m   = reduced mass m_i m_j/(m_i + m_j) (a wall disk counts as infinitely heavy);
 //   η_n = 2 ζ sqrt(m k_n), the damping ratio ζ solving e(ζ) = e below;
 //   t_c = binary contact time.

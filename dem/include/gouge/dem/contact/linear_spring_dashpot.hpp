@@ -1,6 +1,6 @@
 #pragma once
 // Linear spring–dashpot normal force with a Cundall–Strack tangential spring and Coulomb cap
-// (DESIGN.md "Contact"; the paper's model, section "Numerical evidence…").
+// (docs/dem.md "Contact law"; the paper's model, section "Numerical evidence…").
 //   f_N = max(0, k_n h − η_n u_N)                        never attractive
 //   ξ  ← ξ + g_t dt,  f_T = −k_t ξ                         tangential spring, scalar along t = ẑ × n
 //   if |f_T| > μ_p f_N:  f_T = sign(f_T) μ_p f_N, ξ = −f_T/k_t    Coulomb cap, static = dynamic

@@ -11,7 +11,7 @@
 //      of the contact points that step 2 produced)
 //   5. v(t+dt) = v(t+dt/2) + dt/2 F(t+dt)/m
 // A sample step runs the same arithmetic plus accumulation into a ContactSample.
-// Units: DESIGN.md (D̄ = ρ = p = 1).
+// Units: docs/design.md (D̄ = ρ = p = 1).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 // Per-contact observables of one sample step, summed inside the force evaluation itself (the
-// only place where the Coulomb cap's decision exists; DESIGN.md's χ/P(x) time-level trap).
+// only place where the Coulomb cap's decision exists; docs/design.md's χ/P(x) time-level trap).
 // Filled only on sample steps (the force loop is instantiated twice; the non-sampling one has
 // none of this code). Reading never feeds back into forces, so observing cannot change the
 // trajectory.

@@ -12,7 +12,7 @@
 //   (c) steady-state ⟨μ⟩ and ⟨χ⟩ against a small-dt reference, with error bars;
 // and the stability limits (dt/t_c at which a pressed pair or a dense shear blows up).
 // Everything is run by the library's own Simulation (no second force loop); the library
-// never prints. Units: DESIGN.md (D̄ = ρ = p = 1); times in D̄ sqrt(ρ/p); all dt are given
+// never prints. Units: docs/design.md (D̄ = ρ = p = 1); times in D̄ sqrt(ρ/p); all dt are given
 // as dt/t_c with t_c the binary contact time of two small disks (d = 1/1.2).
 #include <cstdint>
 #include <functional>

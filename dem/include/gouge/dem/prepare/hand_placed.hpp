@@ -2,7 +2,7 @@
 // Hand-placed small systems: a few disks at given positions in a fixed periodic box
 // (Lees–Edwards with γ̇ = 0), and a contact law set directly from (Δ, μ_p, k_t/k_n, dt).
 // Used by the work–precision study (binary collisions, stability probes) and by the tests,
-// so both run the same set-up through the library's own Simulation. Units: DESIGN.md.
+// so both run the same set-up through the library's own Simulation. Units: docs/design.md.
 #include <cmath>
 #include <numbers>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // Preparation, step 1: disk sizes and a random non-overlapping placement from the seed.
-// Sizes (DESIGN.md): bidisperse 50:50 by number with d_large/d_small = size_ratio, or
+// Sizes (docs/dem.md "Particles"): bidisperse 50:50 by number with d_large/d_small = size_ratio, or
 // uniform in [d_min, size_ratio·d_min] (deterministic quantiles, no randomness); either way
 // the number mean is D̄ = 1. Placement is random sequential addition, largest disks first,
 // uniform in the region, rejecting overlaps (O(1) per trial with a cell grid). The RNG
