@@ -188,7 +188,7 @@ ShearMeasurement measure_shear(const RunState& steady, const ShearStudyConfig& c
   Budget b0 = budget(s, u.law);
   const double e_start = b0.energy, spring_start = b0.spring_t;
   double w_in = 0, d_n = 0, d_t = 0;
-  std::vector<double> mu_samples, chi_samples;
+  std::vector<double> mu_num, mu_den, chi_samples;  // per sample: Σ over its steps of the wall forces
   double num = 0, den = 0;
   ContactSample cs;
   cs.mu_p = cfg.mu_p;
@@ -216,7 +216,8 @@ ShearMeasurement measure_shear(const RunState& steady, const ShearStudyConfig& c
     num += wall_mu_numerator(s, dn);
     den += dn;
     if (sample) {
-      mu_samples.push_back(num / den);
+      mu_num.push_back(num);
+      mu_den.push_back(den);
       num = den = 0;
       chi_samples.push_back(cs.n_contacts > 0 ? static_cast<double>(cs.n_sliding) / cs.n_contacts : kNaN);
       next_sample += cfg.sample_every;
@@ -229,7 +230,7 @@ ShearMeasurement measure_shear(const RunState& steady, const ShearStudyConfig& c
   out.dissipated = d_n + d_t - (b0.spring_t - spring_start);
   out.delta_energy = b0.energy - e_start;
   out.balance_error = (out.work_in - out.dissipated - out.delta_energy) / out.work_in;
-  out.mu = estimate(mu_samples, cfg.blocks);
+  out.mu = ratio_of_means(mu_num, mu_den, cfg.blocks);  // ⟨σ_xy⟩/⟨σ_yy⟩ over every measured step
   std::erase_if(chi_samples, [](double v) { return !std::isfinite(v); });
   out.chi = estimate(chi_samples, cfg.blocks);
   return out;

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <numeric>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include <fmt/format.h>
@@ -158,11 +160,11 @@ struct Recorder {
       add("sigma_yy", "p", "contact + kinetic virial stress of the free disks, yy (compression positive)");
       add("sigma_xy", "p", "contact + kinetic virial stress of the free disks, xy (sigma_xy > 0 resists the imposed shear)");
       add("p", "p", "p = (sigma_xx + sigma_yy)/2");
-      add("mu", "1", "mu = sigma_xy/sigma_yy");
+      add("mu", "1", "sigma_xy/sigma_yy of the sample (instantaneous; /summary/mu is the ratio of the means)");
       if (walls) {
         add("sigma_yy_wall", "p", "yy stress from the forces of the disks on the top and bottom walls");
         add("sigma_xy_wall", "p", "xy stress from the forces of the disks on the top and bottom walls");
-        add("mu_wall", "1", "sigma_xy_wall/sigma_yy_wall, from the forces of the disks on the walls");
+        add("mu_wall", "1", "sigma_xy_wall/sigma_yy_wall of the sample (instantaneous; /summary/mu_wall is the ratio of the means)");
       }
     }
     if (walls) {
@@ -194,6 +196,10 @@ struct Recorder {
   void push(const char* name, double v) {
     for (auto& s : series)
       if (s.name == name) { s.values.push_back(v); return; }
+  }
+  const std::vector<double>& values(const char* name) const {
+    for (auto& s : series) if (s.name == name) return s.values;
+    throw std::logic_error(std::string("Recorder: no series ") + name);
   }
   bool has(const char* name) const {
     for (auto& s : series) if (s.name == name) return true;
@@ -503,7 +509,13 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
   for (const Series& se : out.timeseries) {
     if (se.name == "strain" || se.name == "time") continue;
     NamedEstimate ne{se.name, se.unit, {}};
-    if (se.name == "L_T_rms" || se.name == "L_T_mean") {
+    if (se.name == "mu" || se.name == "mu_wall") {
+      // a ratio of means over the measured strain, never the mean of the per-sample ratios
+      // (biased by ≈ Var σ_yy/⟨σ_yy⟩², a bias that moves with I): docs/schema.md
+      const bool wall = se.name == "mu_wall";
+      ne.value = ratio_of_means(rec.values(wall ? "sigma_xy_wall" : "sigma_xy"),
+                                rec.values(wall ? "sigma_yy_wall" : "sigma_yy"), blocks);
+    } else if (se.name == "L_T_rms" || se.name == "L_T_mean") {
       // samples without any sliding contact have no slip speed (NaN): averaged over the others
       std::vector<double> finite;
       for (double v : se.values) if (std::isfinite(v)) finite.push_back(v);

@@ -79,7 +79,7 @@ struct ShearStudyConfig {
   double strain_transient = 0.5;      // sheared once, by run_shear, before the comparisons
   double strain_settle = 0.05;        // sheared at each dt before measuring (not measured)
   double strain_measure = 2.0;        // measured at each dt
-  double sample_every = 0.01;         // strain per sample (μ: mean over the sample's steps)
+  double sample_every = 0.01;         // strain per sample (μ's wall forces: summed over the sample's steps)
   int blocks = 10;
 };
 
@@ -88,7 +88,7 @@ RunState prepare_steady_state(const ShearStudyConfig& cfg);
 
 struct ShearMeasurement {
   double dt_over_tc = 0;
-  Estimate mu, chi;                   // μ from the wall forces, χ = n_sliding/n_contacts
+  Estimate mu, chi;                   // μ = ⟨σ_xy⟩/⟨σ_yy⟩ from the wall forces at every step (ratio of means), χ = n_sliding/n_contacts
   // Energy balance over the measured strain (trapezoidal quadrature of the powers at the
   // full steps; E = kinetic + top-wall (½MV² + p L_x y) + ½k_n h² + ½k_t ξ²) [p D̄²]:
   double work_in = 0;                 // ∫ drive power (imposed x motion of the walls)
