@@ -21,6 +21,7 @@
 #include "gouge/theory/flow_curve.hpp"
 #include "gouge/theory/hysteresis_loop.hpp"
 #include "gouge/theory/io/parameter_range.hpp"
+#include "gouge/theory/io/params_file.hpp"
 #include "gouge/theory/io/table.hpp"
 #include "gouge/theory/yield_threshold.hpp"
 
@@ -33,6 +34,8 @@ namespace th = gouge::theory;
 struct Param {
   std::string flag, column, text;
   std::vector<double> values;
+  CLI::Option* option = nullptr;
+  bool from_file = false;
 };
 
 class Grid {
@@ -40,11 +43,43 @@ class Grid {
   void add(CLI::App* app, const std::string& flag, const std::string& column, const std::string& default_text,
            const std::string& help) {
     params_.push_back(std::make_unique<Param>(Param{flag, column, default_text, {}}));
-    app->add_option(flag, params_.back()->text, help + " (value, list or lo:hi:Nlog|Nlin)")->capture_default_str();
+    params_.back()->option =
+        app->add_option(flag, params_.back()->text, help + " (value, list or lo:hi:Nlog|Nlin)")->capture_default_str();
   }
-  // Parses every range; ConfigError names the flag.
+  // --params FILE: values for every parameter not given on the command line.
+  void add_params_option(CLI::App* app) {
+    app->add_option("--params", params_path_,
+                    "parameter file (TOML, docs/theory.md): values for the flags not given on the command line");
+  }
+  // Reads --params (if given), then parses every range; ConfigError names the flag.
   void resolve() {
+    if (!params_path_.empty()) {
+      try {
+        file_ = th::io::read_params_file(params_path_);
+      } catch (const ConfigError& e) {  // names the file's key; not to be mapped to a flag
+        throw ConfigError("--params", fmt::format("{}: {}", params_path_, e.what()));
+      }
+      for (auto& p : params_) {
+        const auto v = file_.value(p->column);
+        if (!v || p->option->count() > 0) continue;  // the command line wins
+        p->text = fmt::format("{}", *v);
+        p->from_file = true;
+      }
+    }
     for (auto& p : params_) p->values = th::io::parse_range(p->flag, p->text);
+  }
+  // A value a scalar option takes from the file when its flag was not given.
+  void from_file(CLI::App* app, const std::string& flag, const std::string& key, double& value) {
+    if (app->get_option(flag)->count() > 0) return;
+    if (const auto v = file_.value(key)) {
+      value = *v;
+      scalar_from_file_.push_back(key);
+    }
+  }
+  bool has_column(const std::string& column) const {
+    for (const auto& p : params_)
+      if (p->column == column) return true;
+    return false;
   }
   std::size_t size() const {
     std::size_t n = 1;
@@ -92,11 +127,30 @@ class Grid {
   }
   void describe(th::io::Table& t) const {
     for (const auto& p : params_) t.text_attributes.push_back({"param." + p->column, p->text});
+    if (params_path_.empty()) return;
+    // Which values came from the file, and which of its keys this subcommand does not take.
+    std::string applied = "", unused = "";
+    auto append = [](std::string& list, const std::string& k) { list += (list.empty() ? "" : ",") + k; };
+    for (const auto& p : params_)
+      if (p->from_file) append(applied, p->column);
+    for (const auto& k : scalar_from_file_) append(applied, k);
+    for (const auto& [k, e] : file_.entries) {
+      bool used = has_column(k);
+      for (const auto& s : scalar_from_file_) used = used || s == k;
+      if (!used) append(unused, k);
+    }
+    t.text_attributes.push_back({"params.file", params_path_});
+    t.text_attributes.push_back({"params.applied", applied});
+    t.text_attributes.push_back({"params.unused", unused});
+    for (const auto& [k, v] : file_.provenance) t.text_attributes.push_back({"params.provenance." + k, v});
   }
 
  private:
   std::vector<std::unique_ptr<Param>> params_;
   std::map<std::string, double> point_;
+  std::string params_path_;
+  th::io::ParamsFile file_;
+  std::vector<std::string> scalar_from_file_;
 };
 
 struct OutputArgs {
@@ -197,6 +251,7 @@ void register_closure(CLI::App* theory) {
   g->add(app, "--Delta", "Delta", "1e-4", "contact deflection Delta = p/k_n");
   add_closure_params(app, *g);
   add_solver(app, *s);
+  g->add_params_option(app);
   add_output(app, *o);
   app->callback([g, o, s] {
     try {
@@ -231,6 +286,7 @@ void register_finite_size(CLI::App* theory) {
   g->add(app, "--chi-c", "chi_c", "0.01", "plateau chi(I -> 0), [0, 1)");
   g->add(app, "--C", "C", "1", "prefactor of Eq. A.2");
   add_solver(app, *s);
+  g->add_params_option(app);
   add_output(app, *o);
   app->callback([g, o, s] {
     try {
@@ -272,11 +328,14 @@ void register_noise(CLI::App* theory) {
   app->add_option("--mu-c", *mu_c, "with --yield: mu_c")->capture_default_str();
   app->add_option("--b", *b, "with --yield: b of g = 1 - b chi")->capture_default_str();
   add_solver(app, *s);
+  g->add_params_option(app);
   add_output(app, *o);
   app->callback([=] {
     try {
       g->resolve();
       if (*yield) {
+        g->from_file(app, "--mu-c", "mu_c", *mu_c);
+        g->from_file(app, "--b", "b", *b);
         const std::vector<double> dmu = th::io::parse_range("--delta-mu", *delta_mu);
         th::io::Table t("yield", {"delta_mu", "Delta", "V_yield", "chi_yield", "theta_s", "chi_c", "C_chi", "C_ext",
                                   "mu_c", "b"});
@@ -402,6 +461,7 @@ void register_mu(CLI::App* theory) {
   app->add_option("--I-min", fc->I_min, "with --summary: smallest I scanned for the minimum")->capture_default_str();
   app->add_option("--I-max", fc->I_max, "with --summary: largest I scanned for the minimum")->capture_default_str();
   add_solver(app, *s);
+  g->add_params_option(app);
   add_output(app, *o);
   app->callback([=] {
     try {
@@ -496,6 +556,7 @@ void register_loop(CLI::App* theory) {
   app->add_option("--ode-abs-tol", *ode_abs, "Odeint absolute error tolerance on I")->capture_default_str();
   app->add_flag("--summary", *summary, "one row per parameter point: measured and predicted mu_start, mu_stop");
   add_solver(app, *s);
+  g->add_params_option(app);
   add_output(app, *o);
   app->callback([=] {
     try {

@@ -1,0 +1,119 @@
+// `gouge theory … --params FILE`: the file's values reach every solver, flags on the command
+// line override them, provenance is recorded, and a bad file is exit 2 naming --params.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+#include "gouge/support/h5.hpp"
+#include "gouge/theory/closure.hpp"
+#include "gouge/theory/io/params_file.hpp"
+
+namespace {
+
+using Run = gouge::testing::CliResult;
+Run run(const std::string& args) { return gouge::testing::run_cli(args); }
+
+// Column `name` of the first data row of CSV `out`.
+double cell(const std::string& out, const std::string& name) {
+  std::istringstream is(out);
+  std::string header, row;
+  std::getline(is, header);
+  std::getline(is, row);
+  std::istringstream hs(header), rs(row);
+  for (std::string h, v; std::getline(hs, h, ',') && std::getline(rs, v, ',');)
+    if (h == name) return std::stod(v);
+  FAIL("no column " << name);
+  return 0;
+}
+
+std::filesystem::path write_file(const std::string& name) {
+  namespace tio = gouge::theory::io;
+  tio::ParamsFile f;
+  f.set("C_R", {2.5, tio::ParamInterval{2.0, 3.0}, 0.95, "test sweep"});
+  f.set("C_L", {0.5});
+  f.set("C_chi", {1.5});
+  f.set("theta_s", {-0.4});
+  f.set("mu_c", {0.25});
+  f.set("b", {0.5});
+  f.set("C_ext", {2.0});
+  f.set("C0", {120.0});
+  f.provenance["sweep"] = "runs/test";
+  const auto path = std::filesystem::temp_directory_path() / name;
+  tio::write_params_file(path, f);
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("theory CLI: --params supplies values, flags override them", "[system]") {
+  const auto path = write_file("gouge_cli_params_a.toml");
+  const Run r = run("theory closure --I 1e-3 --params " + path.string());
+  REQUIRE(r.status == 0);
+  CHECK(cell(r.out, "C_R") == 2.5);
+  CHECK(cell(r.out, "C_L") == 0.5);
+  CHECK(cell(r.out, "theta_s") == -0.4);
+  gouge::theory::ClosureParams p;
+  p.C_R = 2.5;
+  p.C_L = 0.5;
+  p.C_chi = 1.5;
+  p.theta_s = -0.4;
+  CHECK_THAT(cell(r.out, "chi"), Catch::Matchers::WithinRel(gouge::theory::solve_closure(1e-3, p).chi, 1e-14));
+
+  const Run o = run("theory closure --I 1e-3 --C-R 7 --params " + path.string());
+  REQUIRE(o.status == 0);
+  CHECK(cell(o.out, "C_R") == 7.0);
+  CHECK(cell(o.out, "C_L") == 0.5);
+
+  // Every subcommand takes the file; mu and noise --yield read mu_c and b from it.
+  const Run m = run("theory mu --I 1e-3 --params " + path.string());
+  REQUIRE(m.status == 0);
+  CHECK(cell(m.out, "mu_c") == 0.25);
+  CHECK(cell(m.out, "b") == 0.5);
+  const Run y = run("theory noise --yield --delta-mu 1e-3 --params " + path.string());
+  REQUIRE(y.status == 0);
+  CHECK(cell(y.out, "mu_c") == 0.25);
+  CHECK(cell(y.out, "C_ext") == 2.0);
+  for (const char* sub : {"finite-size", "noise", "mu --summary", "loop --summary --rate 1e-3"}) {
+    INFO(sub);
+    CHECK(run(std::string("theory ") + sub + " --params " + path.string()).status == 0);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("theory CLI: --params provenance in the HDF5 output", "[system]") {
+  const auto path = write_file("gouge_cli_params_b.toml");
+  const auto out = std::filesystem::temp_directory_path() / "gouge_cli_params_b.h5";
+  std::filesystem::remove(out);
+  REQUIRE(run("theory closure --I 1e-3 --C-L 2 --params " + path.string() + " --out " + out.string()).status == 0);
+  H5::H5File f(out.string(), H5F_ACC_RDONLY);
+  H5::Group root = f.openGroup("/");
+  CHECK(gouge::h5::get_attr_string(root, "params.file") == path.string());
+  CHECK(gouge::h5::get_attr_string(root, "params.applied") == "theta_s,C_R,C_chi");  // C_L from the flag
+  CHECK(gouge::h5::get_attr_string(root, "params.unused") == "C0,C_ext,b,mu_c");
+  CHECK(gouge::h5::get_attr_string(root, "params.provenance.sweep") == "runs/test");
+  f.close();
+  std::filesystem::remove(out);
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("theory CLI: a bad parameter file is exit 2 naming --params and the key", "[system]") {
+  const auto path = std::filesystem::temp_directory_path() / "gouge_cli_params_bad.toml";
+  {
+    std::ofstream os(path);
+    os << "schema = \"gouge-theory-params\"\nschema_version = 1\ntheta_s = 0.2\n";
+  }
+  const auto out = std::filesystem::temp_directory_path() / "gouge_cli_params_bad.csv";
+  std::filesystem::remove(out);
+  const Run r = run("theory closure --params " + path.string() + " --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK(r.out.find("--params") != std::string::npos);
+  CHECK(r.out.find("theta_s = 0.2") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
+  CHECK(run("theory closure --params /nonexistent/p.toml").status != 0);
+  std::filesystem::remove(path);
+}
