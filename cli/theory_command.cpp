@@ -447,17 +447,20 @@ void law_attributes(th::io::Table& t, const LawArgs& a) {
 
 void register_mu(CLI::App* theory) {
   auto* app = theory->add_subcommand(
-      "mu", "Eq. 2: mu(I) = mu_c g(chi) + c1 I; --summary: I*, Delta_mu_hyst, mu_start, mu_stop per parameter point");
+      "mu", "Eq. 2: mu(I) = mu_c g(chi) + c1 I; --summary: regime, extrema, mu_start, mu_stop, width per point; --extrema: every extremum");
   auto g = std::make_shared<Grid>();
   auto o = std::make_shared<OutputArgs>();
   auto s = std::make_shared<SolverArgs>();
   auto a = std::make_shared<LawArgs>();
   auto summary = std::make_shared<bool>(false);
+  auto extrema = std::make_shared<bool>(false);
   auto fc = std::make_shared<th::FlowCurveOptions>();
   g->add(app, "--I", "I", "1e-6:1e-1:60log", "inertial number (ignored with --summary)");
   add_law(app, *g, *a);
   app->add_flag("--summary", *summary, "one row of flow-curve features per point instead of the curve");
-  app->add_option("--I0", fc->I0, "with --summary: reference I0 of Delta_mu_hyst = mu(I0) - mu(I*)")->capture_default_str();
+  app->add_flag("--extrema", *extrema, "one row per interior local extremum of mu(I) (kind +1 max, -1 min) per point")
+      ->excludes("--summary");
+  app->add_option("--I0", fc->I0, "with --summary/--extrema: reference I0 of Delta_mu_hyst = mu(I0) - mu(I*)")->capture_default_str();
   app->add_option("--I-min", fc->I_min, "with --summary: smallest I scanned for the minimum")->capture_default_str();
   app->add_option("--I-max", fc->I_max, "with --summary: largest I scanned for the minimum")->capture_default_str();
   add_solver(app, *s);
@@ -468,12 +471,18 @@ void register_mu(CLI::App* theory) {
       g->resolve();
       std::vector<std::string> pcols = g->columns();
       pcols.erase(pcols.begin());  // I is a result column in both modes
-      if (*summary) {
-        std::vector<std::string> cols{"has_minimum", "I_star",  "mu_star",   "mu_I0",          "Delta_mu_hyst",
-                                      "mu_static",   "mu_start", "I_barrier", "mu_stop",        "mu_rest",
-                                      "has_start_jump", "I_start"};
+      if (*summary || *extrema) {
+        std::vector<std::string> cols =
+            *extrema ? std::vector<std::string>{"kind", "I", "mu"}
+                     : std::vector<std::string>{"regime",          "n_extrema",    "has_creep_maximum",
+                                                "I_barrier",       "mu_barrier",   "has_minimum",
+                                                "I_star",          "mu_star",      "mu_I0",
+                                                "Delta_mu_hyst_defined", "Delta_mu_hyst", "mu_static",
+                                                "mu_start",        "mu_stop",      "mu_rest",
+                                                "hysteresis_width", "has_start_jump", "I_start",
+                                                "drops_to_creep",  "I_drop"};
         cols.insert(cols.end(), pcols.begin(), pcols.end());
-        th::io::Table t("flow_curve", cols);
+        th::io::Table t(*extrema ? "extrema" : "flow_curve", cols);
         std::map<std::vector<double>, bool> seen;
         g->for_each([&] {
           std::vector<double> v = g->values();
@@ -489,14 +498,39 @@ void register_mu(CLI::App* theory) {
             if (e.key() == "I_max") throw ConfigError("--I-max", e.what());
             throw;
           }
-          std::vector<double> row{f.has_minimum ? 1.0 : 0.0, f.I_star,    f.mu_star,   f.mu_I0,
-                                  f.Delta_mu_hyst,           f.mu_static, f.mu_start,  f.I_barrier,
-                                  f.mu_stop,                 f.mu_rest,   f.has_start_jump ? 1.0 : 0.0,
-                                  f.I_start};
+          auto flag = [](bool b) { return b ? 1.0 : 0.0; };
+          if (*extrema) {
+            for (const th::Extremum& e : f.extrema) {
+              std::vector<double> row{e.kind == th::ExtremumKind::maximum ? 1.0 : -1.0, e.I, e.mu};
+              row.insert(row.end(), v.begin(), v.end());
+              t.add_row(row);
+            }
+            return;
+          }
+          std::vector<double> row{static_cast<double>(f.regime),
+                                  static_cast<double>(f.extrema.size()),
+                                  flag(f.has_creep_maximum),
+                                  f.I_barrier,
+                                  f.mu_barrier,
+                                  flag(f.has_minimum),
+                                  f.I_star,
+                                  f.mu_star,
+                                  f.mu_I0,
+                                  flag(f.Delta_mu_hyst_defined),
+                                  f.Delta_mu_hyst,
+                                  f.mu_static,
+                                  f.mu_start,
+                                  f.mu_stop,
+                                  f.mu_rest,
+                                  f.hysteresis_width,
+                                  flag(f.has_start_jump),
+                                  f.I_start,
+                                  flag(f.drops_to_creep),
+                                  f.I_drop};
           row.insert(row.end(), v.begin(), v.end());
           t.add_row(row);
         });
-        provenance(t, "mu --summary", *g, *s);
+        provenance(t, *extrema ? "mu --extrema" : "mu --summary", *g, *s);
         law_attributes(t, *a);
         t.number_attributes.push_back({"I0", fc->I0});
         t.number_attributes.push_back({"I_min", fc->I_min});

@@ -127,3 +127,24 @@ TEST_CASE("theory CLI: every HDF5 dataset of every subcommand is described", "[s
   }
   std::filesystem::remove(path);
 }
+
+TEST_CASE("theory CLI: mu --summary and --extrema under noise report the creep maximum and the minimum", "[system]") {
+  // The issue's window: μ rises to 0.19385 near I = 5.7e-4 and falls to 0.19373 near 1.8e-3.
+  const Run r = run("theory mu --chi noise --Delta 1e-4 --V 1e-5 --summary");
+  REQUIRE(r.status == 0);
+  const auto ls = lines(r.out);
+  REQUIRE(ls.size() == 2);
+  REQUIRE(ls[0].rfind("regime,n_extrema,has_creep_maximum,I_barrier,mu_barrier,has_minimum,I_star,mu_star,", 0) == 0);
+  const auto row = numbers(ls[1]);
+  CHECK(row[0] == 2);  // creep
+  CHECK(row[1] == 2);
+  CHECK(row[5] == 1);  // has_minimum
+  CHECK_THAT(row[4], Catch::Matchers::WithinAbs(0.19385, 5e-6));
+  CHECK_THAT(row[7], Catch::Matchers::WithinAbs(0.19373, 5e-6));
+  const Run e = run("theory mu --chi noise --Delta 1e-4 --V 1e-5 --extrema");
+  REQUIRE(e.status == 0);
+  const auto el = lines(e.out);
+  REQUIRE(el.size() == 3);
+  CHECK(numbers(el[1])[0] == 1);   // maximum first
+  CHECK(numbers(el[2])[0] == -1);  // then the minimum
+}

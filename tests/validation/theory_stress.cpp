@@ -131,14 +131,27 @@ TEST_CASE("stress: flow-curve features for random laws never produce NaN", "[val
     FrictionParams fp{d.uniform(0.1, 0.6), d.uniform(0.0, 3.0), d.chance(0.3), 0.3};
     const FrictionLaw law(fp, LinearWeakening{d.uniform(0.05, 1.0)}, ClosureChi{c});
     INFO(detail::point(1.0, c));
-    const FlowCurveFeatures f = analyze_flow_curve(law);
+    FlowCurveFeatures f;
+    try {
+      f = analyze_flow_curve(law);
+    } catch (const gouge::NumericalError& e) {
+      // Large prefactors can make μ fall all the way to I = 1: a clear error, and true.
+      REQUIRE(std::string(e.what()).find("still decreases") != std::string::npos);
+      REQUIRE(law.mu(1.0) < law.mu(0.5));
+      continue;
+    }
     REQUIRE(std::isfinite(f.mu_start));
     REQUIRE(std::isfinite(f.mu_stop));
     REQUIRE(std::isfinite(f.Delta_mu_hyst));
     REQUIRE(f.mu_stop <= f.mu_start);
     REQUIRE(f.mu_static <= f.mu_start);
     REQUIRE(f.mu_rest <= f.mu_static);
+    REQUIRE(f.hysteresis_width == f.mu_start - f.mu_stop);
     if (f.has_minimum) REQUIRE(f.I_star > 0.0);
+    for (std::size_t j = 1; j < f.extrema.size(); ++j) {  // extrema alternate, increasing I
+      REQUIRE(f.extrema[j].I > f.extrema[j - 1].I);
+      REQUIRE(f.extrema[j].kind != f.extrema[j - 1].kind);
+    }
   }
 }
 
