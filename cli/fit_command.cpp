@@ -70,8 +70,9 @@ void run_fit(const FitArgs& a) {
   const fits::SweepTable table = fits::read_sweep(a.dir);
   fmt::print("sweep {}: {} runs, {} files skipped\n", a.dir, table.runs.size(), table.skipped.size());
   for (const auto& s : table.skipped) fmt::print("  skipped {}: {}\n", s.path.filename().string(), s.reason);
-  for (const auto& [family, runs] : fits::group_families(table)) {
-    fmt::print("\n{} ({} runs)\n", family, runs.size());
+  for (const auto& fam : fits::group_families(table)) {
+    const auto& runs = fam.runs;
+    fmt::print("\n{} ({} runs)\n", fam.label, runs.size());
     std::vector<fits::ExcludedPoint> excluded;
     const fits::Points p = fits::quantity_points(runs, a.quantity, a.vs == "s", &excluded);
     for (const auto& e : excluded) fmt::print("  left out {}: {}\n", e.file, e.reason);
@@ -85,17 +86,7 @@ void run_fit(const FitArgs& a) {
       fmt::print("  power law: not fitted: {}\n", e.what());
     }
     if (a.collapse) {
-      std::map<double, fits::Curve> by;
-      for (const auto* r : runs) {
-        const fits::Points one = fits::quantity_points({r}, a.quantity, false, nullptr);
-        if (one.size() == 0) continue;
-        auto& c = by[r->delta()];
-        c.label = fmt::format("Delta={:g}", r->delta());
-        c.scale = r->delta();
-        c.points.push(one.x[0], one.y[0], one.sigma[0]);
-      }
-      std::vector<fits::Curve> curves;
-      for (auto& [d, c] : by) if (c.points.size() >= 2) curves.push_back(c);
+      const std::vector<fits::Curve> curves = fits::delta_curves(runs, a.quantity);
       try {
         fits::CollapseOptions co;
         co.seed = a.seed;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -81,12 +82,12 @@ std::string csv(const Report& rep) {
 }
 
 std::string runs_csv(const Report& rep) {
-  std::string s = "file,particles.n,contact.mu_p,contact.delta,contact.restitution,drive.mode,drive.inertial_number,I,s\n";
+  std::string s = "file,particles.n,contact.mu_p,contact.delta,contact.restitution,drive.mode,drive.inertial_number,I,Delta,s\n";
   for (const RunRecord* r : rep.runs) {
     auto n = [&](const char* k) { auto it = r->numbers.find(k); return it == r->numbers.end() ? std::string() : csv_num(it->second); };
-    s += fmt::format("{},{},{},{},{},{},{},{},{}\n", csv_text(r->path.filename().string()), n("particles.n"), n("contact.mu_p"),
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", csv_text(r->path.filename().string()), n("particles.n"), n("contact.mu_p"),
                      n("contact.delta"), n("contact.restitution"), r->string("drive.mode"), n("drive.inertial_number"),
-                     csv_num(r->inertial_number()), csv_num(r->s()));
+                     csv_num(r->inertial_number()), csv_num(r->delta()), csv_num(r->s()));
   }
   return s;
 }
@@ -114,7 +115,16 @@ json report_json(const Report& rep, const ReportOutput& out) {
   j["sweep_dir"] = rep.sweep_dir;
   j["theta_s_measured"] = opt(rep.theta_s_measured);
   j["theta_s_error"] = opt(rep.theta_s_error);
-  j["families"] = rep.families;
+  j["families"] = json::array();
+  for (const auto& f : rep.families) {
+    json fixed = json::object();
+    for (const auto& [k, v] : f.fixed) fixed[k] = v;
+    json runs = json::array();
+    for (const RunRecord* r : f.runs) runs.push_back(r->path.filename().string());
+    j["families"].push_back({{"label", f.label}, {"fixed", fixed}, {"runs", runs}});
+  }
+  j["family_free_keys"] = json::array();
+  for (const auto& k : family_free_keys()) j["family_free_keys"].push_back({{"key", k.key}, {"why", k.why}});
   j["comparisons"] = json::array();
   for (const auto& r : rep.rows) j["comparisons"].push_back(row_json(r));
   j["hysteresis"] = json::array();
@@ -161,6 +171,22 @@ std::string markdown(const Report& rep, const ReportOutput& out) {
                      *rep.theta_s_measured, rep.theta_s_error.value_or(0.0));
   else
     s << "θ_s was not measured (no P(x) data); the column \"theory (θ̂_s)\" is empty.\n\n";
+
+  s << "## Families\n\n"
+       "Runs are pooled only when every scene key that changes the physics is equal (docs/fits.md). "
+       "Keys that do not separate families: ";
+  {
+    std::vector<std::string> free;
+    for (const auto& k : family_free_keys()) free.push_back(fmt::format("`{}` ({})", k.key, k.why));
+    s << fmt::format("{}", fmt::join(free, "; ")) << ". Keys a drive does not read are left out of its families.\n\n";
+  }
+  for (const auto& f : rep.families) {
+    std::vector<std::string> kv;
+    for (const auto& [k, v] : f.fixed) kv.push_back(fmt::format("`{}` = {}", k, v));
+    s << fmt::format("- **{}** ({} runs): {}\n", f.label, f.runs.size(), fmt::join(kv, ", "));
+  }
+  if (rep.families.empty()) s << "(no family: no run has a positive I)\n";
+  s << "\n";
 
   s << "## Exponents and collapses\n\n"
        "z = (ours − reference)/σ, σ our 1σ error (for the θ̂_s column combined with the theory's error from θ̂_s).\n\n"

@@ -1,4 +1,4 @@
-// Reader of `gouge shear` run files (docs/schema.md, schema_version 1) into the sweep table.
+// Reader of `gouge shear` run files (docs/schema.md, schema_version 2 and 1) into the sweep table.
 #include <algorithm>
 #include <cmath>
 
@@ -60,6 +60,11 @@ std::string RunRecord::string(const std::string& key, const std::string& fallbac
   return it == strings.end() ? fallback : it->second;
 }
 
+double RunRecord::delta() const {
+  if (schema_version >= 2) return get("Delta").value;
+  return number("contact.delta");
+}
+
 double RunRecord::s() const { return inertial_number() / std::pow(delta(), 0.25); }
 
 RunRecord read_run(const std::filesystem::path& file) {
@@ -82,9 +87,10 @@ RunRecord read_run(const std::filesystem::path& file) {
     if (!h.attrExists("schema_version"))
       throw IoError(fmt::format("{}: no root attribute 'schema_version'", name));
     const std::int64_t version = h5::get_attr_int(h, "schema_version");
-    if (version != supported_schema_version)
-      throw IoError(fmt::format("{}: schema_version = {}, this reader supports only {} (docs/schema.md)",
-                                name, version, supported_schema_version));
+    if (version < oldest_supported_schema_version || version > supported_schema_version)
+      throw IoError(fmt::format("{}: schema_version = {}, this reader supports {} to {} (docs/schema.md)",
+                                name, version, oldest_supported_schema_version, supported_schema_version));
+    rec.schema_version = version;
     read_root_attributes(h, rec);
     for (const char* key : {"contact.delta", "contact.mu_p", "particles.n"})
       if (!rec.numbers.count(key))
@@ -112,6 +118,12 @@ RunRecord read_run(const std::filesystem::path& file) {
       rec.summary[ds_name] = m;
     }
     if (!rec.summary.count("I")) throw IoError(fmt::format("{}: incomplete: no /summary/I", name));
+    if (version >= 2 && !rec.summary.count("Delta"))
+      throw IoError(fmt::format("{}: incomplete: no /summary/Delta (schema_version {})", name, version));
+    if (version == 1 && rec.string("drive.mode") == "lees-edwards" && rec.string("drive.control", "pressure") == "volume")
+      throw IoError(fmt::format("{}: schema_version 1 at fixed volume: its /summary/I and contact.delta are the imposed "
+                                "values, not those at the measured pressure; rerun with this gouge (schema_version {})",
+                                name, supported_schema_version));
 
     if (h.nameExists("info")) {
       H5::Group info = h.openGroup("info");

@@ -22,21 +22,6 @@ namespace {
 
 std::string fname(const RunRecord* r) { return r->path.filename().string(); }
 
-struct FamilyKey {
-  double N, mu_p, e;
-  std::string mode;
-  bool operator<(const FamilyKey& o) const { return std::tie(mode, mu_p, e, N) < std::tie(o.mode, o.mu_p, o.e, o.N); }
-};
-
-FamilyKey key_of(const RunRecord& r) {
-  auto it = r.numbers.find("contact.restitution");
-  return {r.n_particles(), r.mu_p(), it == r.numbers.end() ? std::nan("") : it->second, r.string("drive.mode", "?")};
-}
-
-std::string label_of(const FamilyKey& k) {
-  return fmt::format("N={:g} mu_p={:g} e={:g} {}", k.N, k.mu_p, k.e, k.mode);
-}
-
 std::string slug(const std::string& s) {
   std::string out;
   for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.') ? c : '_';
@@ -88,15 +73,15 @@ PlotSeries line_of(const std::string& label, double lo, double hi, const std::fu
   return s;
 }
 
-// Points of one quantity split by Δ, for plots.
+// Points of one quantity split by the scene's Δ (and φ at fixed volume), for plots.
 std::vector<PlotSeries> series_by_delta(const std::vector<const RunRecord*>& runs, const std::string& name, bool use_s) {
-  std::map<double, PlotSeries> by;
+  std::map<std::pair<double, double>, PlotSeries> by;
   for (const RunRecord* r : runs) {
     if (!r->has(name)) continue;
     const Measured& m = r->get(name);
     if (!std::isfinite(m.value) || !(m.value > 0)) continue;
-    auto& s = by[r->delta()];
-    s.label = fmt::format("Δ = {:.2g}", r->delta());
+    auto& s = by[series_key(*r)];
+    s.label = series_label(*r, "Δ = {:.2g}");
     s.x.push_back(use_s ? r->s() : r->inertial_number());
     s.y.push_back(m.value);
     s.yerr.push_back(std::isfinite(m.error) ? m.error : 0.0);
@@ -119,6 +104,38 @@ ComparisonRow make_row(std::string family, std::string symbol, std::string quant
 
 }  // namespace
 
+std::pair<double, double> series_key(const RunRecord& r) {
+  const bool volume = r.string("drive.mode") == "lees-edwards" && r.string("drive.control", "pressure") == "volume";
+  auto phi = r.numbers.find("drive.phi");
+  return {r.delta_scene(), volume && phi != r.numbers.end() ? phi->second : 0.0};
+}
+
+std::string series_label(const RunRecord& r, const std::string& delta_format) {
+  const auto [d, phi] = series_key(r);
+  std::string l = fmt::format(fmt::runtime(delta_format), d);
+  if (phi > 0) l += fmt::format(" phi={:g}", phi);
+  return l;
+}
+
+std::vector<Curve> delta_curves(const std::vector<const RunRecord*>& runs, const std::string& name) {
+  std::map<std::pair<double, double>, Curve> by;
+  for (const RunRecord* r : runs) {
+    const Points one = quantity_points({r}, name, false, nullptr);
+    if (one.size() == 0) continue;
+    const double d = r->delta();
+    if (!std::isfinite(d) || !(d > 0)) continue;
+    auto& c = by[series_key(*r)];
+    c.label = series_label(*r, "Delta={:g}");
+    c.scale = d;
+    c.points.push(one.x[0], one.y[0], one.sigma[0], one.label[0]);
+    c.scales.push_back(d);
+  }
+  std::vector<Curve> curves;
+  for (auto& [k, c] : by)
+    if (c.points.size() >= 2) curves.push_back(std::move(c));
+  return curves;
+}
+
 Points quantity_points(const std::vector<const RunRecord*>& runs, const std::string& name, bool use_s,
                        std::vector<ExcludedPoint>* excluded) {
   Points p;
@@ -138,36 +155,14 @@ Points quantity_points(const std::vector<const RunRecord*>& runs, const std::str
   return p;
 }
 
-std::vector<std::pair<std::string, std::vector<const RunRecord*>>> group_families(const SweepTable& table) {
-  std::map<FamilyKey, std::vector<const RunRecord*>> families;
-  for (const auto& r : table.runs) {
-    const double I = r.inertial_number();
-    if (std::isfinite(I) && I > 0) families[key_of(r)].push_back(&r);
-  }
-  std::vector<std::pair<std::string, std::vector<const RunRecord*>>> out;
-  for (auto& [k, runs] : families) {
-    std::sort(runs.begin(), runs.end(), [](const RunRecord* a, const RunRecord* b) { return a->s() < b->s(); });
-    out.emplace_back(label_of(k), runs);
-  }
-  return out;
-}
-
 Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
   Report rep;
   rep.sweep_dir = table.dir.string();
   rep.skipped = table.skipped;
-  std::map<FamilyKey, std::vector<const RunRecord*>> families;
-  for (const auto& r : table.runs) {
-    rep.runs.push_back(&r);
-    const double I = r.inertial_number();
-    if (!std::isfinite(I) || !(I > 0)) {
-      rep.excluded.push_back({fname(&r), "I", fmt::format("/summary/I = {:g}: the run cannot be placed on any axis", I)});
-      continue;
-    }
-    families[key_of(r)].push_back(&r);
-  }
-  for (auto& [k, runs] : families)
-    std::sort(runs.begin(), runs.end(), [](const RunRecord* a, const RunRecord* b) { return a->s() < b->s(); });
+  for (const auto& r : table.runs) rep.runs.push_back(&r);
+  std::vector<std::pair<std::string, std::string>> left_out;
+  const std::vector<Family> families = group_families(table, &left_out);
+  for (const auto& [file, why] : left_out) rep.excluded.push_back({file, "I", why});
 
   auto pl_options = [&](const std::string& q) {
     PowerLawOptions po = o.power_law;
@@ -178,12 +173,13 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
 
   // θ_s per family first (the measured-θ_s theory column needs it everywhere).
   struct ThetaOut { std::optional<ThetaEstimate> est; std::vector<PdfRun> pdf_runs; std::string why; };
-  std::map<FamilyKey, ThetaOut> thetas;
-  for (const auto& [k, runs] : families) {
+  std::map<std::string, ThetaOut> thetas;
+  for (const Family& F : families) {
+    const auto& runs = F.runs;
     ThetaOut t;
     for (const RunRecord* r : runs)
       if (r->pdf && r->pdf->total > 0) t.pdf_runs.push_back({fname(r), r->s(), *r->pdf});
-    if (k.mu_p == 0) t.why = "frictionless (μ_p = 0): no Coulomb cone, no P(x)";
+    if (F.mu_p == 0) t.why = "frictionless (μ_p = 0): no Coulomb cone, no P(x)";
     else if (t.pdf_runs.empty()) t.why = "no run of this family has a non-empty /pdf";
     else {
       try {
@@ -193,16 +189,18 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       }
     }
     if (t.est && !rep.theta_s_measured) { rep.theta_s_measured = t.est->theta_s; rep.theta_s_error = t.est->error; }
-    thetas[k] = std::move(t);
+    thetas[F.label] = std::move(t);
   }
 
-  std::map<std::tuple<std::string, double, double>, std::vector<std::size_t>> chi_c_groups;  // indices into rep.chi_form
-  for (const auto& [k, runs] : families) {
-    const std::string fam = label_of(k);
+  // indices into rep.chi_form, by family key without N, with the label without N
+  std::map<std::string, std::pair<std::string, std::vector<std::size_t>>> chi_c_groups;
+  for (const Family& F : families) {
+    const auto& runs = F.runs;
+    const std::string fam = F.label;
     const std::string fs = slug(fam);
-    rep.families.push_back(fam);
-    const bool frictional = k.mu_p > 0;
-    const ThetaOut& th = thetas[k];
+    rep.families.push_back(F);
+    const bool frictional = F.mu_p > 0;
+    const ThetaOut& th = thetas[fam];
     std::optional<double> theta_hat, theta_err;
     if (th.est) { theta_hat = th.est->theta_s; theta_err = th.est->error; }
     else if (rep.theta_s_measured) { theta_hat = rep.theta_s_measured; theta_err = rep.theta_s_error; }
@@ -289,18 +287,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       if (q.needs_friction && !frictional) {
         row.note = "frictionless (μ_p = 0): no sliding contacts";
       } else {
-        std::map<double, Curve> by_delta;
-        for (const RunRecord* r : runs) {
-          std::vector<ExcludedPoint> ignore;  // already listed by the power-law pass
-          const Points one = quantity_points({r}, q.name, false, &ignore);
-          if (one.size() == 0) continue;
-          auto& c = by_delta[r->delta()];
-          c.label = fmt::format("Delta={:g}", r->delta());
-          c.scale = r->delta();
-          c.points.push(one.x[0], one.y[0], one.sigma[0], one.label[0]);
-        }
-        std::vector<Curve> curves;
-        for (auto& [d, c] : by_delta) if (c.points.size() >= 2) curves.push_back(c);
+        const std::vector<Curve> curves = delta_curves(runs, q.name);
         try {
           const CollapseFit f = fit_collapse(curves, o.collapse);
           collapses[q.name] = f;
@@ -375,7 +362,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       row.paper_source = "SI Fig. A.3b fits (no value of a3 quoted)";
       try {
         chi_form_fit = fit_chi_form(p);
-        rep.chi_form.push_back({fam, k.N, *chi_form_fit});
+        rep.chi_form.push_back({fam, F.N, *chi_form_fit});
         row.measured = true;
         row.value = chi_form_fit->a[2];
         row.error = chi_form_fit->a_error[2];
@@ -400,22 +387,24 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
     }
 
     // Hysteresis per Δ.
-    std::map<double, std::vector<MuPoint>> mu_by_delta;
+    std::map<std::pair<double, double>, std::vector<MuPoint>> mu_by_delta;
+    std::map<std::pair<double, double>, std::string> mu_labels;
     for (const RunRecord* r : runs) {
       if (!r->has("mu")) continue;
-      mu_by_delta[r->delta()].push_back({r->inertial_number(), r->get("mu"), fname(r)});
+      mu_by_delta[series_key(*r)].push_back({r->inertial_number(), r->get("mu"), fname(r)});
+      mu_labels[series_key(*r)] = series_label(*r, "Δ = {:.2g}");
     }
     PlotSpec mu_plot{fmt::format("mu_vs_I_{}.png", fs), fmt::format("mu(I) - mu(I0), {}", fam), "I", "mu - mu(I0)", true, false, {}};
     for (auto& [d, pts] : mu_by_delta) {
       try {
         const Hysteresis h = hysteresis_depth(pts);
-        rep.hysteresis.push_back({fam, d, h});
-        PlotSeries s{fmt::format("Δ = {:.2g}", d), "points", {}, {}, {}};
+        rep.hysteresis.push_back({fam, d.first, F.N, F.mu_p, h});
+        PlotSeries s{mu_labels[d], "points", {}, {}, {}};
         std::sort(pts.begin(), pts.end(), [](const MuPoint& a, const MuPoint& b) { return a.I < b.I; });
         for (const auto& m : pts) { s.x.push_back(m.I); s.y.push_back(m.mu.value - h.mu_I0); s.yerr.push_back(m.mu.error); }
         mu_plot.series.push_back(s);
       } catch (const std::exception& e) {
-        rep.notes.push_back(fmt::format("{} Delta={:g}: no hysteresis depth: {}", fam, d, e.what()));
+        rep.notes.push_back(fmt::format("{} {}: no hysteresis depth: {}", fam, mu_labels[d], e.what()));
       }
     }
     if (!mu_plot.series.empty()) rep.plots.push_back(mu_plot);
@@ -513,12 +502,16 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       rep.plots.push_back(raw);
       if (!res.series.empty()) rep.plots.push_back(res);
     }
-    if (chi_form_fit) chi_c_groups[{k.mode, k.mu_p, k.e}].push_back(rep.chi_form.size() - 1);
+    if (chi_form_fit) {
+      auto& g = chi_c_groups[family_key_without(F, "particles.n")];
+      g.first = label_without_N(F);
+      g.second.push_back(rep.chi_form.size() - 1);
+    }
   }
 
   // χ_c(N) across families that differ only in N.
-  for (const auto& [g, rows] : chi_c_groups) {
-    const std::string gl = fmt::format("mu_p={:g} e={:g} {}", std::get<1>(g), std::get<2>(g), std::get<0>(g));
+  for (const auto& [g, labelled] : chi_c_groups) {
+    const auto& [gl, rows] = labelled;
     ComparisonRow row = make_row(gl, "chi_c_decay", "exponent of chi_c = chi(I -> 0) vs N (SI Fig. A.4b)", "weighted power law over N");
     row.paper_source = "SI Fig. A.4b: chi_c -> 0 as N -> infinity (no exponent quoted)";
     Points p;
@@ -554,12 +547,9 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
     PlotSpec spec{"hysteresis_vs_N.png", "Delta mu_hyst = mu(I0) - mu(I*) (SI Fig. A.1)", "N", "Delta mu_hyst", true, false, {}};
     std::map<std::pair<double, std::string>, PlotSeries> by;
     for (const auto& h : rep.hysteresis) {
-      const RunRecord* any = nullptr;
-      for (const RunRecord* r : rep.runs) if (label_of(key_of(*r)) == h.family) { any = r; break; }
-      if (!any) continue;
-      auto& s = by[{h.delta, fmt::format("mu_p={:g}", any->mu_p())}];
-      s.label = fmt::format("Δ = {:.2g}, μ_p = {:g}", h.delta, any->mu_p());
-      s.x.push_back(any->n_particles());
+      auto& s = by[{h.delta, fmt::format("mu_p={:g}", h.mu_p)}];
+      s.label = fmt::format("Δ = {:.2g}, μ_p = {:g}", h.delta, h.mu_p);
+      s.x.push_back(h.N);
       s.y.push_back(h.h.delta_mu);
       s.yerr.push_back(h.h.error());
     }

@@ -15,68 +15,98 @@ namespace gouge::fits {
 
 namespace {
 
-// A curve in logs, sorted by ln x, duplicates of x merged (inverse-variance mean).
+// A curve in logs, sorted by (ln x, ln b), duplicates (equal x and scale) merged by their
+// inverse-variance mean. `ls` is the point's ln b (the curve's scale unless per-point scales
+// are given).
 struct LogCurve {
-  double ln_scale = 0;
-  std::vector<double> lx, ly, var;  // var of ln y
+  std::vector<double> lx, ls, ly, var;  // var of ln y
 };
 
 LogCurve to_log(const Curve& c) {
-  const Points p = sorted_by_x(c.points);
+  struct P { double lx, ls, ly, v; };
+  std::vector<P> pts;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    const double b = c.scales.empty() ? c.scale : c.scales[i];
+    const double rel = c.points.sigma[i] / c.points.y[i];
+    pts.push_back({std::log(c.points.x[i]), std::log(b), std::log(c.points.y[i]), rel * rel});
+  }
+  std::stable_sort(pts.begin(), pts.end(), [](const P& a, const P& b) { return a.lx < b.lx || (a.lx == b.lx && a.ls < b.ls); });
   LogCurve l;
-  l.ln_scale = std::log(c.scale);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double lx = std::log(p.x[i]), ly = std::log(p.y[i]);
-    const double v = (p.sigma[i] / p.y[i]) * (p.sigma[i] / p.y[i]);
-    if (!l.lx.empty() && l.lx.back() == lx) {
-      const double w1 = 1 / l.var.back(), w2 = 1 / v;
-      l.ly.back() = (l.ly.back() * w1 + ly * w2) / (w1 + w2);
+  for (const P& p : pts) {
+    if (!l.lx.empty() && l.lx.back() == p.lx && l.ls.back() == p.ls) {
+      const double w1 = 1 / l.var.back(), w2 = 1 / p.v;
+      l.ly.back() = (l.ly.back() * w1 + p.ly * w2) / (w1 + w2);
       l.var.back() = 1 / (w1 + w2);
     } else {
-      l.lx.push_back(lx); l.ly.push_back(ly); l.var.push_back(v);
+      l.lx.push_back(p.lx); l.ls.push_back(p.ls); l.ly.push_back(p.ly); l.var.push_back(p.v);
     }
   }
   return l;
 }
 
-double quality_log(const std::vector<LogCurve>& cs, double lambda, std::size_t min_overlaps, std::size_t* count) {
+// The curve at one λ: u = ln x − λ ln b, sorted by u; points closer than 1e-12 in u (possible
+// only with per-point scales) merged, so the interpolation nodes stay distinct.
+struct Shifted {
+  std::vector<double> u, ly, var;
+};
+
+Shifted shift(const LogCurve& c, double lambda) {
+  std::vector<std::size_t> idx(c.lx.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  auto u_of = [&](std::size_t i) { return c.lx[i] - lambda * c.ls[i]; };
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return u_of(a) < u_of(b); });
+  Shifted s;
+  for (std::size_t i : idx) {
+    const double u = u_of(i);
+    if (!s.u.empty() && u - s.u.back() < 1e-12) {
+      const double w1 = 1 / s.var.back(), w2 = 1 / c.var[i];
+      s.ly.back() = (s.ly.back() * w1 + c.ly[i] * w2) / (w1 + w2);
+      s.var.back() = 1 / (w1 + w2);
+    } else {
+      s.u.push_back(u); s.ly.push_back(c.ly[i]); s.var.push_back(c.var[i]);
+    }
+  }
+  return s;
+}
+
+double quality_log(const std::vector<LogCurve>& curves, double lambda, std::size_t min_overlaps, std::size_t* count) {
+  std::vector<Shifted> cs;
+  cs.reserve(curves.size());
+  for (const auto& c : curves) cs.push_back(shift(c, lambda));
   double sum = 0;
   std::size_t n = 0;
   for (std::size_t c = 0; c < cs.size(); ++c) {
-    const double shift_c = lambda * cs[c].ln_scale;
     for (std::size_t k = 0; k < cs.size(); ++k) {
-      if (k == c || cs[k].lx.size() < 2) continue;
-      const double shift_k = lambda * cs[k].ln_scale;
+      if (k == c || cs[k].u.size() < 2) continue;
       const auto& K = cs[k];
-      const double lo = K.lx.front() - shift_k, hi = K.lx.back() - shift_k;
-      for (std::size_t i = 0; i < cs[c].lx.size(); ++i) {
-        const double u = cs[c].lx[i] - shift_c;
-        if (u < lo || u > hi) continue;
-        // segment j with K.lx[j]-shift ≤ u ≤ K.lx[j+1]-shift
-        auto it = std::upper_bound(K.lx.begin(), K.lx.end(), u + shift_k);
-        std::size_t j = static_cast<std::size_t>(it - K.lx.begin());
+      const double lo = K.u.front(), hi = K.u.back();
+      for (std::size_t i = 0; i < cs[c].u.size(); ++i) {
+        const double v0 = cs[c].u[i];
+        if (v0 < lo || v0 > hi) continue;
+        // segment j with K.u[j] ≤ u ≤ K.u[j+1]
+        auto it = std::upper_bound(K.u.begin(), K.u.end(), v0);
+        std::size_t j = static_cast<std::size_t>(it - K.u.begin());
         j = j == 0 ? 0 : j - 1;
-        if (j + 1 >= K.lx.size()) j = K.lx.size() - 2;
+        if (j + 1 >= K.u.size()) j = K.u.size() - 2;
         // quadratic (3-point Lagrange) interpolation: the segment's two points and the nearer
         // outer neighbour; linear when the curve has only 2 points. Linear interpolation of a
         // curved master curve biases λ when the errors are small (P(x) with 10^8 counts).
-        const double v0 = u + shift_k;
         double y = 0, v = 0;
-        if (K.lx.size() >= 3) {
+        if (K.u.size() >= 3) {
           std::size_t a = j, b = j + 1, c3;
           if (j == 0) c3 = j + 2;
-          else if (j + 2 >= K.lx.size()) c3 = j - 1;
-          else c3 = (v0 - K.lx[j - 1] < K.lx[j + 2] - v0) ? j - 1 : j + 2;
+          else if (j + 2 >= K.u.size()) c3 = j - 1;
+          else c3 = (v0 - K.u[j - 1] < K.u[j + 2] - v0) ? j - 1 : j + 2;
           const std::size_t id[3] = {a, b, c3};
           for (int q = 0; q < 3; ++q) {
             double l = 1;
             for (int r2 = 0; r2 < 3; ++r2)
-              if (r2 != q) l *= (v0 - K.lx[id[r2]]) / (K.lx[id[q]] - K.lx[id[r2]]);
+              if (r2 != q) l *= (v0 - K.u[id[r2]]) / (K.u[id[q]] - K.u[id[r2]]);
             y += l * K.ly[id[q]];
             v += l * l * K.var[id[q]];
           }
         } else {
-          const double t = (v0 - K.lx[j]) / (K.lx[j + 1] - K.lx[j]);
+          const double t = (v0 - K.u[j]) / (K.u[j + 1] - K.u[j]);
           y = (1 - t) * K.ly[j] + t * K.ly[j + 1];
           v = (1 - t) * (1 - t) * K.var[j] + t * t * K.var[j + 1];
         }
@@ -140,11 +170,19 @@ CollapseFit fit_collapse(const std::vector<Curve>& curves, const CollapseOptions
   for (const auto& c : curves) {
     validate_points(c.points, "collapse curve " + c.label, true);
     if (c.points.size() < 2) throw ConfigError("collapse curve " + c.label, "needs at least 2 points");
-    if (!(c.scale > 0) || !std::isfinite(c.scale)) throw ConfigError("collapse curve " + c.label + ": scale", c.scale, "> 0");
+    if (c.scales.empty()) {
+      if (!(c.scale > 0) || !std::isfinite(c.scale)) throw ConfigError("collapse curve " + c.label + ": scale", c.scale, "> 0");
+    } else {
+      if (c.scales.size() != c.points.size())
+        throw ConfigError("collapse curve " + c.label + ": scales", fmt::format("{} scales for {} points", c.scales.size(), c.points.size()));
+      for (std::size_t i = 0; i < c.scales.size(); ++i)
+        if (!(c.scales[i] > 0) || !std::isfinite(c.scales[i]))
+          throw ConfigError(fmt::format("collapse curve {}: scales[{}]", c.label, i), c.scales[i], "> 0");
+    }
     cs.push_back(to_log(c));
   }
   std::vector<double> distinct_scales;
-  for (const auto& c : cs) distinct_scales.push_back(c.ln_scale);
+  for (const auto& c : cs) distinct_scales.insert(distinct_scales.end(), c.ls.begin(), c.ls.end());
   std::sort(distinct_scales.begin(), distinct_scales.end());
   if (std::unique(distinct_scales.begin(), distinct_scales.end()) - distinct_scales.begin() < 2)
     throw ConfigError("curves", "all curves have the same scale: λ is not determined");
@@ -183,11 +221,12 @@ CollapseFit fit_collapse(const std::vector<Curve>& curves, const CollapseOptions
     for (int b = 0; b < o.bootstrap; ++b) {
       std::vector<LogCurve> rs;
       for (const auto& c : curves) {
-        Curve rc{c.label, c.scale, {}};
+        Curve rc{c.label, c.scale, {}, {}};
         const std::size_t n = c.points.size();
         for (std::size_t i = 0; i < n; ++i) {
           const std::size_t k = gsl_rng_uniform_int(rng.get(), n);
           rc.points.push(c.points.x[k], c.points.y[k], c.points.sigma[k]);
+          if (!c.scales.empty()) rc.scales.push_back(c.scales[k]);
         }
         rs.push_back(to_log(rc));
       }

@@ -151,7 +151,7 @@ BetaEstimate estimate_beta(const std::vector<PdfRun>& runs, double theta_s, doub
     }
     b.departure_points.push(r.s, d->x, d->x * d->sigma_ln, r.label);
     const Scaled sc = scaled(r.pdf, theta_s, x_hi, 10);
-    Curve c{r.label, r.s, {}};
+    Curve c{r.label, r.s, {}, {}};
     // only the part below the plateau carries δf: bins with y < collapse_plateau_fraction ×
     // plateau left of the peak. The plateau itself (smallest Poisson errors) would let tiny
     // x-dependent effects (the cutoff of P at x ~ 1) dominate S(β) and bias β.

@@ -94,7 +94,7 @@ inline gouge::fits::Measured exact(double value, double sigma) {
   return m;
 }
 
-// Scene part of a run at (I, Δ, N, μ_p).
+// Scene part of a run at (I, Δ, N, μ_p), with /summary/Delta = Δ (pressure imposed).
 inline gouge::fits::SyntheticRun scene(double I, double delta, double n, double mu_p) {
   gouge::fits::SyntheticRun run;
   run.numbers["contact.delta"] = delta;
@@ -104,6 +104,7 @@ inline gouge::fits::SyntheticRun scene(double I, double delta, double n, double 
   run.numbers["drive.inertial_number"] = I;
   run.numbers["particles.seed"] = 1;
   run.strings["drive.mode"] = "walls";
+  run.summary["Delta"] = exact(delta, 1e-3 * delta);  // the effective Δ (schema 2): imposed p here
   run.Q = 2.0;
   return run;
 }

@@ -62,9 +62,17 @@ TEST_CASE("bad files are skipped and listed with the reason", "[unit]") {
   const planted::TempDir tmp("gouge_fits_skips");
   const fs::path& d = tmp.path();
   write_synthetic_run(d / "good.h5", good_run(1e-3, 1e-4));
-  auto v2 = good_run(1e-3, 1e-4);
-  v2.schema_version = 2;
-  write_synthetic_run(d / "version2.h5", v2);
+  auto v3 = good_run(1e-3, 1e-4);
+  v3.schema_version = 3;
+  write_synthetic_run(d / "version3.h5", v3);
+  auto no_delta_summary = good_run(1e-3, 1e-4);
+  no_delta_summary.summary.erase("Delta");
+  write_synthetic_run(d / "no_Delta.h5", no_delta_summary);
+  auto v1_volume = good_run(1e-3, 1e-4);
+  v1_volume.schema_version = 1;
+  v1_volume.strings["drive.mode"] = "lees-edwards";
+  v1_volume.strings["drive.control"] = "volume";
+  write_synthetic_run(d / "v1_volume.h5", v1_volume);
   auto other = good_run(1e-3, 1e-4);
   other.schema = "something-else";
   write_synthetic_run(d / "other.h5", other);
@@ -81,12 +89,14 @@ TEST_CASE("bad files are skipped and listed with the reason", "[unit]") {
   const SweepTable t = read_sweep(d);
   REQUIRE(t.runs.size() == 1);
   CHECK(t.runs[0].path.filename() == "good.h5");
-  REQUIRE(t.skipped.size() == 6);
+  REQUIRE(t.skipped.size() == 8);
   auto reason = [&](const std::string& file) {
     for (const auto& s : t.skipped) if (s.path.filename() == file) return s.reason;
     return std::string("(not skipped)");
   };
-  CHECK_THAT(reason("version2.h5"), Catch::Contains("schema_version = 2") && Catch::Contains("supports only 1"));
+  CHECK_THAT(reason("version3.h5"), Catch::Contains("schema_version = 3") && Catch::Contains("supports 1 to 2"));
+  CHECK_THAT(reason("no_Delta.h5"), Catch::Contains("/summary/Delta"));
+  CHECK_THAT(reason("v1_volume.h5"), Catch::Contains("fixed volume") && Catch::Contains("imposed"));
   CHECK_THAT(reason("other.h5"), Catch::Contains("something-else"));
   CHECK_THAT(reason("no_I.h5"), Catch::Contains("/summary/I"));
   CHECK_THAT(reason("no_delta.h5"), Catch::Contains("contact.delta"));
@@ -95,15 +105,41 @@ TEST_CASE("bad files are skipped and listed with the reason", "[unit]") {
 }
 
 TEST_CASE("a file of another schema version is refused by read_run", "[unit]") {
-  const planted::TempDir tmp("gouge_fits_v2");
+  const planted::TempDir tmp("gouge_fits_v3");
   const fs::path& d = tmp.path();
-  auto v2 = good_run(1e-3, 1e-4);
-  v2.schema_version = 2;
-  write_synthetic_run(d / "v2.h5", v2);
-  CHECK_THROWS_AS(read_run(d / "v2.h5"), gouge::IoError);
-  CHECK_THROWS_WITH(read_run(d / "v2.h5"), Catch::Contains("schema_version = 2"));
+  auto v3 = good_run(1e-3, 1e-4);
+  v3.schema_version = 3;
+  write_synthetic_run(d / "v3.h5", v3);
+  CHECK_THROWS_AS(read_run(d / "v3.h5"), gouge::IoError);
+  CHECK_THROWS_WITH(read_run(d / "v3.h5"), Catch::Contains("schema_version = 3"));
   // a folder holding only such files is an error that says why
-  CHECK_THROWS_WITH(read_sweep(d), Catch::Contains("none of its 1 run files") && Catch::Contains("schema_version = 2"));
+  CHECK_THROWS_WITH(read_sweep(d), Catch::Contains("none of its 1 run files") && Catch::Contains("schema_version = 3"));
+}
+
+TEST_CASE("fits use the effective Delta of schema 2 and fall back to contact.delta for schema 1", "[unit]") {
+  const planted::TempDir tmp("gouge_fits_effective");
+  const fs::path& d = tmp.path();
+  // schema 2 at fixed volume: the measured pressure is 2.5, so Δ_eff = 2.5 Δ_scene and the
+  // file's /summary/I is the effective I; s must be built from these, not from the scene.
+  auto v2 = good_run(4e-3, 1e-4);
+  v2.strings["drive.mode"] = "lees-edwards";
+  v2.strings["drive.control"] = "volume";
+  v2.summary["Delta"] = planted::exact(2.5e-4, 1e-6);
+  write_synthetic_run(d / "v2.h5", v2);
+  const RunRecord r2 = read_run(d / "v2.h5");
+  CHECK(r2.schema_version == 2);
+  CHECK(r2.delta() == 2.5e-4);
+  CHECK(r2.delta_scene() == 1e-4);
+  CHECK(r2.s() == Approx(4e-3 / std::pow(2.5e-4, 0.25)).epsilon(1e-14));
+  // schema 1 under imposed pressure: no /summary/Delta, Δ = contact.delta
+  auto v1 = good_run(4e-3, 1e-4);
+  v1.schema_version = 1;
+  v1.summary.erase("Delta");
+  write_synthetic_run(d / "v1.h5", v1);
+  const RunRecord r1 = read_run(d / "v1.h5");
+  CHECK(r1.schema_version == 1);
+  CHECK(r1.delta() == 1e-4);
+  CHECK(r1.s() == Approx(4e-3 / 0.1).epsilon(1e-14));
 }
 
 TEST_CASE("NaN summaries are read as NaN, never replaced by a number", "[unit]") {

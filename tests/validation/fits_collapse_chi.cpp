@@ -16,7 +16,7 @@ const ChiParams truth{4e-4, 0.25, 0.45, 1.5};  // χ_c = 0.02, χ → 1/3 at lar
 std::vector<Curve> planted_chi_curves(gsl_rng* r, double lambda, double rel) {
   std::vector<Curve> cs;
   for (double delta : {1e-5, 1e-4, 1e-3, 1e-2}) {
-    Curve c{fmt::format("Delta={:g}", delta), delta, {}};
+    Curve c{fmt::format("Delta={:g}", delta), delta, {}, {}};
     for (double I : planted::logspace(1e-5, 1e-1, 10)) {
       const double chi = chi_form(truth, I / std::pow(delta, lambda));
       const double y = chi * (1 + rel * gsl_ran_gaussian(r, 1.0));
@@ -75,6 +75,39 @@ TEST_CASE("collapse bootstrap intervals cover the planted lambda over repeated t
   CHECK(double(hit) / trials >= 0.85);
 }
 
+TEST_CASE("collapse with per-point scales: the effective Delta moving along a curve", "[unit]") {
+  // At fixed volume the pressure, hence Δ_eff = ⟨p⟩/k_n, changes with I along one series.
+  // Plant χ = f(I/Δ_eff^λ) with Δ_eff = Δ (1 + 30 I^{1/2}) (a factor up to 10 along a curve):
+  // with per-point scales λ comes back; with the series' scene Δ only, it does not.
+  for (double lambda : {0.25, 0.4}) {
+    std::vector<Curve> per_point, per_curve;
+    for (double delta : {1e-5, 1e-4, 1e-3, 1e-2}) {
+      Curve c{fmt::format("Delta={:g}", delta), delta, {}, {}};
+      for (double I : planted::logspace(1e-5, 1e-1, 10)) {
+        const double d_eff = delta * (1 + 30 * std::sqrt(I));
+        const double chi = chi_form(truth, I / std::pow(d_eff, lambda));
+        c.points.push(I, chi, 1e-4 * chi);
+        c.scales.push_back(d_eff);
+      }
+      per_point.push_back(c);
+      c.scales.clear();
+      per_curve.push_back(c);
+    }
+    CollapseOptions o;
+    o.bootstrap = 0;
+    // interpolation bias on exact data ≈ 2e-4 (test above); per-point scales reorder nothing here
+    CHECK(fit_collapse(per_point, o).lambda == Approx(lambda).margin(1e-3));
+    CHECK(std::abs(fit_collapse(per_curve, o).lambda - lambda) > 0.01);
+  }
+  Curve bad{"bad", 1.0, {}, {1.0}};
+  bad.points.push(1.0, 1.0, 0.1); bad.points.push(2.0, 1.0, 0.1);
+  Curve ok{"ok", 2.0, {}, {}};
+  ok.points.push(1.0, 1.0, 0.1); ok.points.push(2.0, 1.0, 0.1);
+  CHECK_THROWS_WITH(fit_collapse({bad, ok}), Catch::Contains("1 scales for 2 points"));
+  bad.scales = {1.0, -1.0};
+  CHECK_THROWS_WITH(fit_collapse({bad, ok}), Catch::Contains("scales[1]"));
+}
+
 TEST_CASE("collapse refuses one curve, one scale, or no overlap", "[unit]") {
   auto r = planted::rng(24);
   auto cs = planted_chi_curves(r.get(), 0.25, 0.03);
@@ -82,7 +115,7 @@ TEST_CASE("collapse refuses one curve, one scale, or no overlap", "[unit]") {
   auto same = cs;
   for (auto& c : same) c.scale = 1e-3;
   CHECK_THROWS_WITH(fit_collapse(same), Catch::Contains("same scale"));
-  Curve a{"a", 1.0, {}}, b{"b", 10.0, {}};
+  Curve a{"a", 1.0, {}, {}}, b{"b", 10.0, {}, {}};
   a.points.push(1.0, 1.0, 0.1); a.points.push(2.0, 1.0, 0.1);
   b.points.push(1e6, 1.0, 0.1); b.points.push(2e6, 1.0, 0.1);
   CollapseOptions o;

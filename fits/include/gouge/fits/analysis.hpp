@@ -1,5 +1,6 @@
 #pragma once
-// A whole sweep analysed: runs grouped into families of equal (N, μ_p, e, drive mode); in
+// A whole sweep analysed: runs grouped into families (family.hpp: every scene key that changes
+// the physics and is not swept separates them); in
 // each family the exponents of χ, L_T, R against s = I/Δ^{1/4} (Eqs. 9–11), the collapse
 // exponent λ of χ, L_T, R against I/Δ^λ, θ_s and β from P(x) (Eq. 12, Fig. 4), the SI χ fit
 // form (Eq. A.1), the theory's prefactors; per (family, Δ) the hysteresis depth (Fig. 1b,c);
@@ -15,6 +16,7 @@
 #include "gouge/fits/calibration.hpp"
 #include "gouge/fits/chi_fit.hpp"
 #include "gouge/fits/collapse.hpp"
+#include "gouge/fits/family.hpp"
 #include "gouge/fits/hysteresis.hpp"
 #include "gouge/fits/power_law.hpp"
 #include "gouge/fits/sweep.hpp"
@@ -53,7 +55,8 @@ struct ComparisonRow {
 
 struct HysteresisRow {
   std::string family;
-  double delta = 0;
+  double delta = 0;               // the scene's Δ (contact.delta) of the μ(I) series
+  double N = 0, mu_p = 0;
   Hysteresis h;
 };
 
@@ -91,7 +94,7 @@ struct Report {
   std::vector<const RunRecord*> runs;   // points into the SweepTable, which must outlive this
   std::vector<SkippedFile> skipped;
   std::vector<ExcludedPoint> excluded;
-  std::vector<std::string> families;
+  std::vector<Family> families;
   std::vector<ComparisonRow> rows;
   std::vector<HysteresisRow> hysteresis;
   std::vector<ChiFormRow> chi_form;
@@ -103,9 +106,14 @@ struct Report {
 
 Report analyze_sweep(const SweepTable& table, const AnalysisOptions& options = {});
 
-// Runs grouped into families of equal (N, μ_p, e, drive mode), each sorted by s; runs whose
-// /summary/I is not a positive number are left out. Labels like "N=1000 mu_p=0.3 e=0.5 walls".
-std::vector<std::pair<std::string, std::vector<const RunRecord*>>> group_families(const SweepTable& table);
+// The series a run belongs to inside its family: runs of equal scene Δ (contact.delta), and at
+// fixed volume equal drive.phi (0 otherwise), differ only in I. Its label, e.g. "Delta=1e-4".
+std::pair<double, double> series_key(const RunRecord& r);
+std::string series_label(const RunRecord& r, const std::string& delta_format);
+
+// Curves of quantity `name` against the effective I, one per series (at least 2 points), each
+// point with its own scale, the run's effective Δ: the input of the collapse against I/Δ^λ.
+std::vector<Curve> delta_curves(const std::vector<const RunRecord*>& runs, const std::string& name);
 
 // The points (s, y, σ) of quantity `name` over `runs`, the rest listed in `excluded`.
 Points quantity_points(const std::vector<const RunRecord*>& runs, const std::string& name, bool use_s,

@@ -22,6 +22,9 @@ struct Curve {
   std::string label;     // e.g. "Delta=1e-4"
   double scale = 1;      // b_c > 0: u = x / b_c^λ
   Points points;         // x > 0, y > 0, σ_y > 0
+  // Optional: one scale per point, overriding `scale` (the effective Δ = ⟨p⟩/k_n of each run,
+  // which moves with I under fixed volume). The curve is then re-sorted in u at every λ.
+  std::vector<double> scales;
 };
 
 struct CollapseOptions {

@@ -1,8 +1,15 @@
 #pragma once
 // The sweep table: every `gouge shear` run file of a folder read into one table of
-// parameters, means and errors (schema: docs/schema.md, schema_version 1). Files that are
-// unreadable, of another schema or version, or incomplete are skipped and listed with the
-// reason, never silently dropped. Units as in the files (D̄ = 1, ρ = 1, p = 1, I = γ̇).
+// parameters, means and errors (schema: docs/schema.md, schema_version 2, and 1 read with the
+// fall-back below). Files that are unreadable, of another schema or version, or incomplete
+// are skipped and listed with the reason, never silently dropped. Units as in the files
+// (D̄ = 1, ρ = 1, imposed p = 1).
+//
+// I and Δ are the effective ones, at the pressure the flow has (/summary/I and
+// /summary/Delta = ⟨p⟩/k_n of schema 2). Schema 1 files have no /summary/Delta: there Δ falls
+// back to the scene's contact.delta, which is the effective Δ only where the pressure is
+// imposed (walls, lees-edwards with control = "pressure"); schema-1 files at fixed volume
+// (their /summary/I is the imposed γ̇ too) are refused with that reason.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -12,7 +19,8 @@
 
 namespace gouge::fits {
 
-inline constexpr int supported_schema_version = 1;
+inline constexpr int supported_schema_version = 2;         // what `gouge shear` writes
+inline constexpr int oldest_supported_schema_version = 1;  // read with the fall-back above
 
 // One `/summary/<name>` dataset: mean over the measured strain and its error bars.
 struct Measured {
@@ -40,6 +48,8 @@ struct RunRecord {
   std::map<std::string, Measured> summary;      // /summary/<name>
   std::optional<PdfData> pdf;                   // /pdf when present and non-empty
   std::optional<double> Q;                      // /info attribute Q (quality factor)
+  std::int64_t schema_version = 0;
+
 
   bool has(const std::string& name) const { return summary.count(name) != 0; }
   // Throw IoError naming the file and the missing key.
@@ -47,8 +57,10 @@ struct RunRecord {
   double number(const std::string& key) const;
   std::string string(const std::string& key, const std::string& fallback = "") const;
 
-  double inertial_number() const { return get("I").value; }   // /summary/I (I_bulk)
-  double delta() const { return number("contact.delta"); }    // Δ = p/k_n
+  double inertial_number() const { return get("I").value; }   // /summary/I: effective I
+  // Effective Δ = ⟨p⟩/k_n: /summary/Delta (schema 2), contact.delta for schema 1 (see above).
+  double delta() const;
+  double delta_scene() const { return number("contact.delta"); }  // the scene's Δ = p_imposed/k_n
   double mu_p() const { return number("contact.mu_p"); }
   double n_particles() const { return number("particles.n"); }
   // s = I/Δ^{1/4}, the paper's scaling variable (Eqs. 9–12).
@@ -67,8 +79,9 @@ struct SweepTable {
 };
 
 // Read one run file. Throws gouge::IoError with the file name and the reason when the file
-// cannot be opened, is not a gouge run, has schema_version ≠ 1, or lacks /summary/I or
-// the scene keys contact.delta, contact.mu_p, particles.n.
+// cannot be opened, is not a gouge run, has a schema_version outside [1, 2], lacks /summary/I,
+// /summary/Delta (schema 2) or the scene keys contact.delta, contact.mu_p, particles.n, or is
+// a schema-1 file at fixed volume.
 RunRecord read_run(const std::filesystem::path& file);
 
 // Read every regular file ending in ".h5" directly inside `dir` (not recursive). Unfinished
