@@ -22,6 +22,8 @@
 #include "gouge/theory/hysteresis_loop.hpp"
 #include "gouge/theory/io/parameter_range.hpp"
 #include "gouge/theory/io/params_file.hpp"
+#include "gouge/theory/io/run_pdf.hpp"
+#include "gouge/theory/tabulated_pdf.hpp"
 #include "gouge/theory/io/table.hpp"
 #include "gouge/theory/yield_threshold.hpp"
 
@@ -253,9 +255,32 @@ void register_closure(CLI::App* theory) {
   add_solver(app, *s);
   g->add_params_option(app);
   add_output(app, *o);
-  app->callback([g, o, s] {
+  auto pdf = std::make_shared<std::string>();
+  app->add_option("--pdf", *pdf,
+                  "run file (HDF5): solve with Eq. 7 on its measured P(x) (/pdf) instead of Eq. 8's power law "
+                  "(--theta-s, --C-chi unused)");
+  app->callback([g, o, s, pdf] {
     try {
       g->resolve();
+      if (!pdf->empty()) {
+        const th::TabulatedPdf P = th::io::read_run_pdf(*pdf);
+        th::io::Table t("closure_pdf", {"I", "Delta", "s", "chi", "L_T", "R", "delta_f", "delta_f_below_table", "Q",
+                                        "chi_c", "C_R", "C_L", "iterations", "residual"});
+        g->for_each([&] {
+          const th::ClosureParams p = closure_params(*g);
+          const th::TabulatedClosureSolution r = th::solve_tabulated_closure((*g)["I"], p, P, s->options());
+          require_converged(r.converged, "Eq. 7 closure at " + th::detail::point((*g)["I"], p), r.residual);
+          t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.L_T, r.R, r.delta_f, r.delta_f_below_table ? 1.0 : 0.0, p.Q,
+                     p.chi_c, p.C_R, p.C_L, static_cast<double>(r.iterations), r.residual});
+        });
+        provenance(t, "closure --pdf", *g, *s);
+        t.text_attributes.push_back({"pdf.file", *pdf});
+        t.number_attributes.push_back({"pdf.below_mass", P.below_mass});
+        t.number_attributes.push_back({"pdf.x_min", P.edges.front()});
+        t.number_attributes.push_back({"pdf.x_max", P.edges.back()});
+        emit(*o, t);
+        return;
+      }
       th::io::Table t("closure", {"I", "Delta", "s", "chi", "L_T", "R", "delta_f", "Q", "theta_s", "chi_c", "C_R",
                                   "C_L", "C_chi", "iterations", "residual"});
       g->for_each([&] {
