@@ -60,7 +60,7 @@ void run(const BenchArgs& args) {
       fmt::print("# dt = {:.6g}, t_c = {:.6g}, steps per unit strain = {:.6g}\n", i.dt, i.t_c,
                  1.0 / (scene.drive.inertial_number * i.dt));
       for (const auto& e : out.summary)
-        if (e.name == "p" || e.name == "sigma_xy" || e.name == "sigma_yy" || e.name == "mu" || e.name == "Z" ||
+        if (e.name == "p_mean_stress" || e.name == "sigma_xy" || e.name == "sigma_yy" || e.name == "mu" || e.name == "Z" ||
             e.name == "chi")
           fmt::print("# {:<9} = {:.5g} ± {:.2g} [{}]\n", e.name, e.value.mean, e.value.error(), e.unit);
     }

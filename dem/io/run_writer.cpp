@@ -1,4 +1,4 @@
-// HDF5 writer of one run, layout in docs/schema.md (schema_version 1).
+// HDF5 writer of one run, layout in docs/schema.md (schema_version 2).
 #include "gouge/dem/io/run_writer.hpp"
 
 #include <fmt/format.h>
@@ -58,6 +58,9 @@ void write_run(const std::string& path, const Scene& scene, const RunOutput& out
     h5::set_attr(info, "seconds_integrate", i.seconds_integrate);
     h5::set_attr(info, "seconds_measure", i.seconds_measure);
     h5::set_attr(info, "neighbor_rebuilds", i.neighbor_rebuilds);
+    h5::set_attr(info, "p_ref", i.p_ref);
+    h5::set_attr(info, "p_ref_source", i.p_ref_measured ? "measured: mean sigma_yy over the measured strain"
+                                                        : "imposed: p = 1");
 
     H5::Group ts = file.file().createGroup("/timeseries");
     for (const auto& s : out.timeseries) {

@@ -219,7 +219,8 @@ ShearMeasurement measure_shear(const RunState& steady, const ShearStudyConfig& c
       mu_num.push_back(num);
       mu_den.push_back(den);
       num = den = 0;
-      chi_samples.push_back(cs.n_contacts > 0 ? static_cast<double>(cs.n_sliding) / cs.n_contacts : kNaN);
+      // the run file's headline χ: free–free contacts with f_N > 0 (observe/contact_sample.hpp)
+      chi_samples.push_back(cs.n_free_free > 0 ? static_cast<double>(cs.n_sliding_free_free) / cs.n_free_free : kNaN);
       next_sample += cfg.sample_every;
     }
   }

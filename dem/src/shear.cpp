@@ -138,6 +138,9 @@ struct Recorder {
   bool walls, pressure_le, frictional;
   double k_n, delta, free_area, wall_half_area;
   std::vector<Series> series;
+  // The pressure of μ, I and Δ at each sample, whatever the [measure] switches: the normal
+  // stress on the shear plane, σ_yy (walls: σ_yy_wall, the wall load). docs/schema.md.
+  std::vector<double> p_shear;
   LogHistogram pdf;
   // profiles: total and per block
   int bins, blocks;
@@ -159,7 +162,7 @@ struct Recorder {
       add("sigma_xx", "p", "contact + kinetic virial stress of the free disks, xx (compression positive)");
       add("sigma_yy", "p", "contact + kinetic virial stress of the free disks, yy (compression positive)");
       add("sigma_xy", "p", "contact + kinetic virial stress of the free disks, xy (sigma_xy > 0 resists the imposed shear)");
-      add("p", "p", "p = (sigma_xx + sigma_yy)/2");
+      add("p_mean_stress", "p", "(sigma_xx + sigma_yy)/2, the mean normal stress (mu, I and Delta use sigma_yy; docs/schema.md)");
       add("mu", "1", "sigma_xy/sigma_yy of the sample (instantaneous; /summary/mu is the ratio of the means)");
       if (walls) {
         add("sigma_yy_wall", "p", "yy stress from the forces of the disks on the top and bottom walls");
@@ -174,15 +177,26 @@ struct Recorder {
     if (pressure_le) add("L_y", "D", "box height under the barostat");
     if (M.structure) {
       add("phi", "1", "packing fraction");
-      add("Z", "1", "mean contacts per free disk (walls: disk-disk and disk-wall)");
+      add("Z", "1", "2 n_free_free / n_free: free-free contacts (f_N > 0) per free disk, rattlers included (the headline convention; = Z_free_free)");
+      add("Z_free_free", "1", "2 n_free_free / n_free, as Z");
+      add("Z_all", "1", "(2 n_free_free + n_free_wall) / n_free: free-wall contacts counted too");
     }
-    if (M.chi) add("chi", "1", "fraction of contacts where the Coulomb cap was applied in the force evaluation");
+    if (M.chi) {
+      add("chi", "1", "fraction of free-free contacts (f_N > 0) where the Coulomb cap was applied in the force evaluation (the headline convention; = chi_free_free)");
+      add("chi_free_free", "1", "as chi");
+      add("chi_all", "1", "fraction of all contacts (free-free and free-wall, f_N > 0) where the Coulomb cap was applied");
+    }
     if (M.sliding_velocity) {
       add("L_T_rms", "gammadot*D", "rms tangential slip speed at sliding contacts over gammadot D");
       add("L_T_mean", "gammadot*D", "mean tangential slip speed at sliding contacts over gammadot D");
     }
-    if (M.noise) add("R", "1", "(1/2) m <u_N^2> / ((1/2) k_n Delta^2 D^2), u_N normal relative velocity over contacts, m the pair's reduced mass");
-    add("n_contacts", "1", "contacts at the sample");
+    if (M.noise)
+      add("R", "1",
+          pressure_fixed_volume()
+              ? "(1/2) m <u_N^2> / ((1/2) k_n Delta^2 D^2), Delta = <sigma_yy>/k_n with <sigma_yy> the mean over the measured strain (/info p_ref), u_N normal relative velocity over contacts, m the pair's reduced mass"
+              : "(1/2) m <u_N^2> / ((1/2) k_n Delta^2 D^2), Delta = p/k_n at the imposed p = 1 (/info p_ref), u_N normal relative velocity over contacts, m the pair's reduced mass");
+    add("n_contacts", "1", "contacts at the sample, free-free and free-wall (overlap h > 0 and f_N > 0)");
+    add("n_clipped", "1", "overlapping pairs (h > 0) whose f_N the dashpot clipped to 0: not contacts");
     if (M.pdf_x && frictional) pdf = LogHistogram(M.pdf_bins, M.pdf_x_min, M.pdf_x_max);
     bins = M.profile_bins;
     blocks = M.blocks;
@@ -192,6 +206,8 @@ struct Recorder {
     bvsum.assign(blocks, std::vector<double>(bins, 0));
     bcnt.assign(blocks, std::vector<std::int64_t>(bins, 0));
   }
+  // Lees–Edwards at imposed volume: the pressure is measured, not imposed
+  bool pressure_fixed_volume() const { return !walls && sc.drive.control == Control::volume; }
   void add(const char* name, const char* unit, const char* desc) { series.push_back({name, unit, desc, {}}); }
   void push(const char* name, double v) {
     for (auto& s : series)
@@ -213,26 +229,31 @@ struct Recorder {
     push("time", time);
     const double A = drive.area(s);
     const AffineFlow u = drive.flow(s);
+    double kxx = 0, kyy = 0, kxy = 0;
+    for (int a = 0; a < s.n_free; ++a) {
+      const double wx = s.vx[a] - u(s.y[a]), wy = s.vy[a];
+      kxx += s.mass[a] * wx * wx;
+      kyy += s.mass[a] * wy * wy;
+      kxy += s.mass[a] * wx * wy;
+    }
+    const double sxx = (cs.w_xx + kxx) / A, syy = (cs.w_yy + kyy) / A;
+    const double sxy = -(0.5 * (cs.w_xy + cs.w_yx) + kxy) / A;
+    double syw = 0, sxyw = 0;
+    if (walls) {
+      double btx = 0, bty = 0, ttx = 0, tty = 0;
+      for (int a = s.n_free; a < s.n_free + s.n_bottom; ++a) { btx += s.fx[a]; bty += s.fy[a]; }
+      for (int a = s.n_free + s.n_bottom; a < s.n_total(); ++a) { ttx += s.fx[a]; tty += s.fy[a]; }
+      syw = (tty - bty) / (2 * s.L_x);
+      sxyw = (btx - ttx) / (2 * s.L_x);
+    }
+    p_shear.push_back(walls ? syw : syy);
     if (M.stress) {
-      double kxx = 0, kyy = 0, kxy = 0;
-      for (int a = 0; a < s.n_free; ++a) {
-        const double wx = s.vx[a] - u(s.y[a]), wy = s.vy[a];
-        kxx += s.mass[a] * wx * wx;
-        kyy += s.mass[a] * wy * wy;
-        kxy += s.mass[a] * wx * wy;
-      }
-      const double sxx = (cs.w_xx + kxx) / A, syy = (cs.w_yy + kyy) / A;
-      const double sxy = -(0.5 * (cs.w_xy + cs.w_yx) + kxy) / A;
       push("sigma_xx", sxx);
       push("sigma_yy", syy);
       push("sigma_xy", sxy);
-      push("p", 0.5 * (sxx + syy));
+      push("p_mean_stress", 0.5 * (sxx + syy));
       push("mu", sxy / syy);
       if (walls) {
-        double btx = 0, bty = 0, ttx = 0, tty = 0;
-        for (int a = s.n_free; a < s.n_free + s.n_bottom; ++a) { btx += s.fx[a]; bty += s.fy[a]; }
-        for (int a = s.n_free + s.n_bottom; a < s.n_total(); ++a) { ttx += s.fx[a]; tty += s.fy[a]; }
-        const double syw = (tty - bty) / (2 * s.L_x), sxyw = (btx - ttx) / (2 * s.L_x);
         push("sigma_yy_wall", syw);
         push("sigma_xy_wall", sxyw);
         push("mu_wall", sxyw / syw);
@@ -246,17 +267,26 @@ struct Recorder {
     if (pressure_le) push("L_y", s.L_y);
     if (M.structure) {
       push("phi", (free_area + wall_half_area) / A);
-      push("Z", cs.z_sum / s.n_free);
+      const double z_ff = 2.0 * double(cs.n_free_free) / s.n_free;
+      push("Z", z_ff);
+      push("Z_free_free", z_ff);
+      push("Z_all", double(cs.n_free_free + cs.n_contacts) / s.n_free);  // 2 n_ff + n_fw
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (M.chi) push("chi", cs.n_contacts > 0 ? double(cs.n_sliding) / double(cs.n_contacts) : nan);
+    if (M.chi) {
+      const double chi_ff = cs.n_free_free > 0 ? double(cs.n_sliding_free_free) / double(cs.n_free_free) : nan;
+      push("chi", chi_ff);
+      push("chi_free_free", chi_ff);
+      push("chi_all", cs.n_contacts > 0 ? double(cs.n_sliding) / double(cs.n_contacts) : nan);
+    }
     if (M.sliding_velocity) {
       const double g = s.gammadot;  // D̄ = 1
       push("L_T_rms", cs.n_slip > 0 ? std::sqrt(cs.slip2_sum / cs.n_slip) / g : nan);
       push("L_T_mean", cs.n_slip > 0 ? cs.slip_sum / cs.n_slip / g : nan);
     }
-    if (M.noise) push("R", cs.n_contacts > 0 ? cs.m_un2_sum / cs.n_contacts / (k_n * delta * delta) : nan);
+    if (M.noise) push("R", cs.n_free_free > 0 ? cs.m_un2_sum / cs.n_free_free / (k_n * delta * delta) : nan);
     push("n_contacts", double(cs.n_contacts));
+    push("n_clipped", double(cs.n_clipped));
     // velocity and density profiles (walls: always, for I_bulk; lees-edwards: when asked)
     if (walls || M.profile) {
       const double y0 = walls ? s.wall_bottom_y : 0.0;
@@ -504,8 +534,24 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
   info.neighbor_rebuilds = s.rebuilds - rebuilds0;
 
   // ---- summary ----
-  out.timeseries = rec.series;
   const int blocks = sc.measure.blocks;
+  const std::vector<double>& p_shear = rec.p_shear;
+  const double p_mean = function_of_means(p_shear, p_shear, blocks, [](double a, double) { return a; }).mean;
+  // R and x are normalised by p: the imposed p = 1 where the pressure is imposed (walls, the
+  // barostat), the measured ⟨σ_yy⟩ over the whole measured strain at imposed volume — one
+  // constant per run, applied to the series and the summary alike (docs/schema.md)
+  const bool measured_p = rec.pressure_fixed_volume();
+  const double p_ref = measured_p ? p_mean : 1.0;
+  info.p_ref = p_ref;
+  info.p_ref_measured = measured_p;
+  std::vector<double> R_raw;
+  if (measured_p)
+    for (Series& se : rec.series)
+      if (se.name == "R") {
+        R_raw = se.values;
+        for (double& v : se.values) v /= p_ref * p_ref;
+      }
+  out.timeseries = rec.series;
   for (const Series& se : out.timeseries) {
     if (se.name == "strain" || se.name == "time") continue;
     NamedEstimate ne{se.name, se.unit, {}};
@@ -515,6 +561,9 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
       const bool wall = se.name == "mu_wall";
       ne.value = ratio_of_means(rec.values(wall ? "sigma_xy_wall" : "sigma_xy"),
                                 rec.values(wall ? "sigma_yy_wall" : "sigma_yy"), blocks);
+    } else if (se.name == "R" && measured_p) {
+      // ⟨Σ m u_N²/n_c⟩ k_n/⟨σ_yy⟩²: halves and blocks take their own ⟨σ_yy⟩
+      ne.value = function_of_means(R_raw, p_shear, blocks, [](double a, double b) { return a / (b * b); });
     } else if (se.name == "L_T_rms" || se.name == "L_T_mean") {
       // samples without any sliding contact have no slip speed (NaN): averaged over the others
       std::vector<double> finite;
@@ -538,13 +587,32 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
     ib.samples = static_cast<std::int64_t>(out.timeseries.front().values.size());
   }
   out.summary.push_back({"I_bulk", "1", ib});
-  out.summary.push_back({"I", "1", ib});
+  // The effective I and Δ at the pressure the flow has (p = σ_yy; walls: the wall load σ_yy_wall):
+  // walls: I = I_bulk (γ̇ in the bulk at the imposed p = 1, which ⟨σ_yy_wall⟩ equals on average
+  // by the top wall's force balance); Lees–Edwards: I = γ̇ D̄ sqrt(ρ/⟨σ_yy⟩). Δ = ⟨p⟩/k_n.
+  const double k_n = law.k_n;
+  const Estimate I_eff = walls ? ib : function_of_means(p_shear, p_shear, blocks, [I](double a, double) {
+    return I / std::sqrt(a);
+  });
+  out.summary.push_back({"I", "1", I_eff});
+  out.summary.push_back(
+      {"Delta", "1", function_of_means(p_shear, p_shear, blocks, [k_n](double a, double) { return a / k_n; })});
+  auto exact = [&](double v) {
+    Estimate e;
+    e.mean = e.half1 = e.half2 = v;
+    e.samples = static_cast<std::int64_t>(p_shear.size());
+    return e;
+  };
+  out.summary.push_back({"I_imposed", "1", exact(I)});  // γ̇ (walls: V/H as set)
+  out.summary.push_back({"Delta_imposed", "1", exact(sc.contact.delta)});
 
   if (sc.measure.pdf_x && Law::has_tangential_history) {
     const LogHistogram& h = rec.pdf;
     const int nb = static_cast<int>(h.counts.size());
     out.pdf.edges.resize(nb + 1);
-    for (int k = 0; k <= nb; ++k) out.pdf.edges[k] = std::exp(h.log_min + (h.log_max - h.log_min) * k / nb);
+    // x was binned in units of the imposed p D̄ = 1; at imposed volume it is x/⟨σ_yy⟩: edges
+    // divided by p_ref (density multiplied by it), the counts unchanged
+    for (int k = 0; k <= nb; ++k) out.pdf.edges[k] = std::exp(h.log_min + (h.log_max - h.log_min) * k / nb) / p_ref;
     out.pdf.counts = h.counts;
     out.pdf.density.resize(nb);
     for (int k = 0; k < nb; ++k) {

@@ -119,7 +119,7 @@ TEST_CASE("a small run writes a complete, self-describing run file", "[system]")
   H5::H5File f(out.string(), H5F_ACC_RDONLY);
   H5::Group root = f.openGroup("/");
   CHECK(gouge::h5::get_attr_string(root, "schema") == "gouge-run");
-  CHECK(gouge::h5::get_attr_int(root, "schema_version") == 1);
+  CHECK(gouge::h5::get_attr_int(root, "schema_version") == 2);
   CHECK(gouge::h5::get_attr_int(root, "seed") == 7);
   CHECK(gouge::h5::get_attr_double(root, "contact.delta") == 1e-2);
   CHECK(gouge::h5::get_attr_string(root, "drive.mode") == "lees-edwards");

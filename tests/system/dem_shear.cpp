@@ -136,7 +136,7 @@ TEST_CASE("lees-edwards, volume control: phi is held exactly", "[system][dem]") 
   // the box is set to the target φ exactly; 1e-12: round-off of the final rescaling
   for (double v : out.find("phi")->values) CHECK_THAT(v, Catch::Matchers::WithinRel(0.80, 1e-12));
   CHECK(out.find("L_y") == nullptr);  // only under the barostat
-  CHECK(summary(out, "p").value.mean > 0);  // φ = 0.80 is above frictional jamming: a loaded network
+  CHECK(summary(out, "p_mean_stress").value.mean > 0);  // φ = 0.80 is above frictional jamming: a loaded network
 }
 
 TEST_CASE("frictionless disks: every contact slips, no P(x), lower friction", "[system][dem]") {

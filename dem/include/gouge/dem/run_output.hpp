@@ -51,6 +51,10 @@ struct RunInfo {
   // Split of the wall time (seconds) over the phases of a step.
   double seconds_force = 0, seconds_neighbors = 0, seconds_integrate = 0, seconds_measure = 0;
   std::int64_t neighbor_rebuilds = 0;
+  // The p that R and x are normalised by [p]: 1 (imposed: walls, barostat) or, at imposed
+  // volume, ⟨σ_yy⟩ over the measured strain (p_ref_measured).
+  double p_ref = 1;
+  bool p_ref_measured = false;
 };
 
 struct RunOutput {

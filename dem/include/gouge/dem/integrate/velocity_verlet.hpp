@@ -1002,9 +1002,17 @@ class Simulation {
         ContactSample& c = *cs;
         c.w_xy += p.Fx * p.dy;
         c.w_yx += p.Fy * p.dx;
+        // a contact carries a force, f_N > 0; an overlap whose f_N the dashpot clipped to 0
+        // is not one (observe/contact_sample.hpp, docs/dem.md)
+        if (!(p.f_n > 0)) {
+          ++c.n_clipped;
+          continue;
+        }
         ++c.n_contacts;
-        c.z_sum += j < n_free ? 2.0 : 1.0;
         if (p.sliding) ++c.n_sliding;
+        if (j >= n_free) continue;  // free–wall: counted in the _all conventions only
+        ++c.n_free_free;
+        if (p.sliding) ++c.n_sliding_free_free;
         if (c.want_sliding_velocity && p.sliding) {
           double gt = p.g_t;
           if constexpr (!frictional) gt = (-p.gx * p.ny + p.gy * p.nx) - (in.om[i] * rad[i] + in.om[j] * rad[j]);

@@ -8,7 +8,7 @@
 
 namespace gouge::dem::io {
 
-inline constexpr int run_schema_version = 1;
+inline constexpr int run_schema_version = 2;
 
 void write_run(const std::string& path, const Scene& scene, const RunOutput& out);
 

@@ -88,7 +88,7 @@ RunState prepare_steady_state(const ShearStudyConfig& cfg);
 
 struct ShearMeasurement {
   double dt_over_tc = 0;
-  Estimate mu, chi;                   // μ = ⟨σ_xy⟩/⟨σ_yy⟩ from the wall forces at every step (ratio of means), χ = n_sliding/n_contacts
+  Estimate mu, chi;                   // μ = ⟨σ_xy⟩/⟨σ_yy⟩ from the wall forces at every step (ratio of means), χ over free–free contacts (as the run file)
   // Energy balance over the measured strain (trapezoidal quadrature of the powers at the
   // full steps; E = kinetic + top-wall (½MV² + p L_x y) + ½k_n h² + ½k_t ξ²) [p D̄²]:
   double work_in = 0;                 // ∫ drive power (imposed x motion of the walls)
