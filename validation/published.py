@@ -98,7 +98,7 @@ def main():
                        f"run.strain_measure={strain[1]}", "measure.pdf_x=false"])
         ts = f["timeseries"]
         mu, emu = ratio_error(ts["sigma_xy"][()], ts["sigma_yy"][()])
-        p = ts["p"][()]
+        p = 0.5 * (ts["sigma_xx"][()] + ts["sigma_yy"][()])
         print(f"| {I:g} | {mu:.4f} ± {emu:.4f} | {ts['phi'][()].mean():.4f} | {p.mean():.4f} |")
 
 

@@ -103,12 +103,14 @@ def gouge_walls(a, I, delta, st, sm, mup, seed, tag):
         y, phi = f["profile/y"][()], f["profile/phi"][()]
         H = ts["H"].mean()
         mid = (y > 0.25 * H) & (y < 0.75 * H)
+        # schema 2: chi, Z over free-free contacts with f_N > 0, chi_all, Z_all over all of them
+        all_key = "chi_all" in ts
         res = {"mu": ts["sigma_xy_wall"].mean() / ts["sigma_yy_wall"].mean(),
-               "phi_mid": float(phi[mid].mean()), "Z": ts["Z"].mean(), "chi": ts["chi"].mean(),
+               "phi_mid": float(phi[mid].mean()), "Z": ts["Z_all" if all_key else "Z"].mean(),
+               "chi": ts["chi_all" if all_key else "chi"].mean(),
                "I_bulk": float(f["summary/I_bulk"][()]), "H": H}
-        for k in ("chi_free_free", "chi_all", "Z_free_free", "Z_all"):
-            if k in ts:
-                res[k] = ts[k].mean()
+        if all_key:
+            res["chi_free_free"] = ts["chi"].mean()
     return res, info
 
 
@@ -165,9 +167,9 @@ def gouge_le(a, seed, tag):
     with h5py.File(out) as f:
         ts = {k: f["timeseries"][k][()] for k in f["timeseries"]}
         info = dict(f["info"].attrs)
-    p = ts["p"].mean()
+    p = 0.5 * (ts["sigma_xx"].mean() + ts["sigma_yy"].mean())
     res = {"mu": ts["sigma_xy"].mean() / ts["sigma_yy"].mean(), "p": p, "sigma_yy": ts["sigma_yy"].mean(),
-           "Z": ts["Z"].mean(), "chi": ts["chi"].mean()}
+           "Z": ts["Z_all" if "Z_all" in ts else "Z"].mean(), "chi": ts["chi_all" if "chi_all" in ts else "chi"].mean()}
     return res, info
 
 
