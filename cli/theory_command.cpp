@@ -602,6 +602,7 @@ void register_loop(CLI::App* theory) {
   auto s = std::make_shared<SolverArgs>();
   auto a = std::make_shared<LawArgs>();
   auto summary = std::make_shared<bool>(false);
+  auto events = std::make_shared<bool>(false);
   auto cycles = std::make_shared<int>(1);
   auto ode_rel = std::make_shared<double>(1e-9);
   auto ode_abs = std::make_shared<double>(1e-12);
@@ -613,7 +614,10 @@ void register_loop(CLI::App* theory) {
   app->add_option("--cycles", *cycles, "number of up-down ramps")->capture_default_str();
   app->add_option("--ode-rel-tol", *ode_rel, "Odeint relative error tolerance")->capture_default_str();
   app->add_option("--ode-abs-tol", *ode_abs, "Odeint absolute error tolerance on I")->capture_default_str();
-  app->add_flag("--summary", *summary, "one row per parameter point: measured and predicted mu_start, mu_stop");
+  app->add_flag("--summary", *summary, "one row per parameter point: measured and predicted mu_start, mu_stop, width");
+  app->add_flag("--events", *events,
+                "one row per event (0 start, 1 stop, 2 jump_up, 3 jump_down) instead of the trace")
+      ->excludes("--summary");
   add_solver(app, *s);
   g->add_params_option(app);
   add_output(app, *o);
@@ -623,15 +627,19 @@ void register_loop(CLI::App* theory) {
       const std::vector<std::string> pcols = g->columns();
       std::vector<std::string> cols;
       if (*summary) {
-        cols = {"mu_start",           "mu_stop",           "width",   "I_peak",  "predicted_mu_static",
-                "predicted_mu_rest",  "predicted_mu_start", "predicted_mu_stop", "started", "stopped", "steps"};
+        cols = {"regime",          "mu_start",           "mu_stop",           "width",
+                "reached_fast",    "left_fast",          "mu_flow",           "mu_rest",
+                "started",         "stopped",            "I_peak",            "predicted_mu_static",
+                "predicted_mu_start", "predicted_mu_stop", "predicted_mu_rest", "predicted_width",
+                "steps"};
       } else {
         if (const std::string swept = g->first_swept(); !swept.empty())
           throw ConfigError(swept, "a loop trace needs single parameter values; use --summary for sweeps");
-        cols = {"t", "mu_app", "I", "flowing"};
+        cols = *events ? std::vector<std::string>{"event", "cycle", "t", "mu_app"}
+                       : std::vector<std::string>{"t", "mu_app", "I", "flowing"};
       }
       cols.insert(cols.end(), pcols.begin(), pcols.end());
-      th::io::Table t(*summary ? "loop_summary" : "loop", cols);
+      th::io::Table t(*summary ? "loop_summary" : (*events ? "loop_events" : "loop"), cols);
       std::vector<std::pair<std::string, double>> summary_attrs;
       g->for_each([&] {
         const th::FrictionLaw law = make_law(*g, *a, s->options());
@@ -646,31 +654,50 @@ void register_loop(CLI::App* theory) {
         const th::LoopResult r = th::run_hysteresis_loop(law, lp);
         const th::FlowCurveFeatures f = th::analyze_flow_curve(law);
         const std::vector<double> v = g->values();
+        auto flag = [](bool b) { return b ? 1.0 : 0.0; };
         if (*summary) {
-          std::vector<double> row{r.mu_start,   r.mu_stop,  r.mu_start - r.mu_stop, r.I_peak,
-                                  f.mu_static,  f.mu_rest,  f.mu_start,              f.mu_stop,
-                                  r.started ? 1.0 : 0.0, r.stopped ? 1.0 : 0.0, static_cast<double>(r.steps)};
+          std::vector<double> row{static_cast<double>(r.regime), r.mu_start,  r.mu_stop,   r.width,
+                                  flag(r.reached_fast),          flag(r.left_fast), r.mu_flow, r.mu_rest,
+                                  flag(r.started),               flag(r.stopped),   r.I_peak,  f.mu_static,
+                                  f.mu_start,                    f.mu_stop,         f.mu_rest, f.hysteresis_width,
+                                  static_cast<double>(r.steps)};
           row.insert(row.end(), v.begin(), v.end());
           t.add_row(row);
           return;
         }
-        for (const th::LoopSample& smp : r.samples) {
-          std::vector<double> row{smp.t, smp.mu_app, smp.I, smp.flowing ? 1.0 : 0.0};
-          row.insert(row.end(), v.begin(), v.end());
-          t.add_row(row);
+        if (*events) {
+          for (const th::LoopEvent& e : r.events) {
+            std::vector<double> row{static_cast<double>(e.kind), static_cast<double>(e.cycle), e.t, e.mu_app};
+            row.insert(row.end(), v.begin(), v.end());
+            t.add_row(row);
+          }
+        } else {
+          for (const th::LoopSample& smp : r.samples) {
+            std::vector<double> row{smp.t, smp.mu_app, smp.I, smp.flowing ? 1.0 : 0.0};
+            row.insert(row.end(), v.begin(), v.end());
+            t.add_row(row);
+          }
         }
-        summary_attrs = {{"mu_start", r.mu_start},
+        summary_attrs = {{"regime", static_cast<double>(r.regime)},
+                         {"mu_start", r.mu_start},
                          {"mu_stop", r.mu_stop},
-                         {"started", r.started ? 1.0 : 0.0},
-                         {"stopped", r.stopped ? 1.0 : 0.0},
+                         {"width", r.width},
+                         {"reached_fast", flag(r.reached_fast)},
+                         {"left_fast", flag(r.left_fast)},
+                         {"mu_flow", r.mu_flow},
+                         {"mu_rest", r.mu_rest},
+                         {"started", flag(r.started)},
+                         {"stopped", flag(r.stopped)},
                          {"I_peak", r.I_peak},
+                         {"I_u", r.I_u},
                          {"predicted_mu_static", f.mu_static},
-                         {"predicted_mu_rest", f.mu_rest},
                          {"predicted_mu_start", f.mu_start},
                          {"predicted_mu_stop", f.mu_stop},
+                         {"predicted_mu_rest", f.mu_rest},
+                         {"predicted_width", f.hysteresis_width},
                          {"steps", static_cast<double>(r.steps)}};
       });
-      provenance(t, *summary ? "loop --summary" : "loop", *g, *s);
+      provenance(t, *summary ? "loop --summary" : (*events ? "loop --events" : "loop"), *g, *s);
       law_attributes(t, *a);
       t.number_attributes.push_back({"cycles", static_cast<double>(*cycles)});
       t.number_attributes.push_back({"ode_rel_tol", *ode_rel});

@@ -23,6 +23,16 @@ void LoopParams::validate() const {
   if (max_steps < 1) throw ConfigError("max_steps", static_cast<double>(max_steps), ">= 1");
 }
 
+const char* event_name(LoopEventKind k) {
+  switch (k) {
+    case LoopEventKind::start: return "start";
+    case LoopEventKind::stop: return "stop";
+    case LoopEventKind::jump_up: return "jump_up";
+    case LoopEventKind::jump_down: return "jump_down";
+  }
+  return "?";
+}
+
 namespace {
 
 using State = std::array<double, 1>;
@@ -40,6 +50,10 @@ LoopResult run_hysteresis_loop(const FrictionLaw& law, const LoopParams& lp) {
   LoopResult out;
   out.mu_static = law.mu_at_rest();
   const double mu_s = out.mu_static;
+  const FlowCurveFeatures fc = analyze_flow_curve(law);
+  out.regime = fc.regime;
+  const bool creep = fc.has_creep_maximum;
+  out.I_u = creep ? std::sqrt(fc.I_barrier * fc.I_star) : 0.0;
   const SolverOptions& sopts = law.solver_options();
   const std::string where = fmt::format("hysteresis loop (Delta={:.6g}, rate={:.6g}, tau={:.6g})", law.Delta(),
                                         lp.rate, lp.tau);
@@ -60,13 +74,26 @@ LoopResult run_hysteresis_loop(const FrictionLaw& law, const LoopParams& lp) {
   };
   auto add_event = [&](LoopEventKind kind, int cycle, double t, double mu_app) {
     out.events.push_back({kind, cycle, t, mu_app});
-    if (cycle == 0 && kind == LoopEventKind::start && !out.started) {
+    if (cycle != 0) return;
+    if (kind == LoopEventKind::start && !out.started) {
       out.started = true;
+      out.mu_flow = mu_app;
+    }
+    if (kind == LoopEventKind::stop && !out.stopped) {
+      out.stopped = true;
+      out.mu_rest = mu_app;
+    }
+    // The fast branch: reached by the jump up (creep branch) or straight from rest.
+    const LoopEventKind onto = creep ? LoopEventKind::jump_up : LoopEventKind::start;
+    const LoopEventKind off = creep ? LoopEventKind::jump_down : LoopEventKind::stop;
+    if (kind == onto && !out.reached_fast) {
+      out.reached_fast = true;
       out.mu_start = mu_app;
     }
-    if (cycle == 0 && kind == LoopEventKind::stop && !out.stopped) {
-      out.stopped = true;
+    if (kind == off && out.reached_fast && !out.left_fast) {
+      out.left_fast = true;
       out.mu_stop = mu_app;
+      out.width = out.mu_start - out.mu_stop;
     }
   };
   record(0.0, segments.front().mu_app(0.0));
@@ -113,6 +140,18 @@ LoopResult run_hysteresis_loop(const FrictionLaw& law, const LoopParams& lp) {
         const double t_end = std::min(tb, seg.t1);
         State x;
         stepper.calc_state(t_end, x);
+        if (creep && (I > out.I_u) != (std::max(x[0], 0.0) > out.I_u)) {
+          // I crossed the middle of the unstable branch: a jump between creep and fast branch.
+          auto dI = [&](double tt) {
+            State y;
+            stepper.calc_state(tt, y);
+            return y[0] - out.I_u;
+          };
+          const RootResult r = find_root(dI, ta, t_end, sopts, where + ": jump event");
+          if (!r.converged) throw NumericalError(where + ": jump event did not converge");
+          const double tj = std::clamp(r.value, ta, t_end);
+          add_event(I < out.I_u ? LoopEventKind::jump_up : LoopEventKind::jump_down, cycle, tj, seg.mu_app(tj));
+        }
         if (x[0] < 0.0 || (tb >= seg.t1 && x[0] <= 0.0)) {
           // I crossed 0 inside [ta, t_end]: locate it on the dense output.
           auto Ioft = [&](double tt) {
