@@ -108,7 +108,7 @@ void run(const ShearArgs& args) {
   dem::io::write_run(args.out, scene, out);
 
   std::string line = fmt::format("{}:", args.out);
-  for (const char* name : {"mu", "I", "phi", "chi"}) {
+  for (const char* name : {"mu", "I", "Delta", "phi", "chi"}) {
     if (const dem::Estimate* e = find_summary(out, name))
       line += fmt::format("  {} = {:.4g} ± {:.2g}", name, e->mean, e->error());
   }

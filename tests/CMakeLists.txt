@@ -29,6 +29,8 @@ foreach(module dem theory fits cli)
     GOUGE_BINARY="$<TARGET_FILE:gouge>")
   # Passive OpenMP waiting: ctest -j runs tests side by side, and spinning threads of one
   # test would starve the others (a 2-thread test took 168 s instead of 6 s on 2 cores).
+  # A test that cannot run in this build exits with 77 (tests/skip.hpp): ctest shows a skip.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   catch_discover_tests(${target} TEST_PREFIX "${module}: "
-                       PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" SKIP_RETURN_CODE 77)
 endforeach()

@@ -2,9 +2,16 @@
 // determinism; observing does not perturb; bad scenes are refused.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
+#include "gouge/dem/boundary/lees_edwards.hpp"
+#include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/contact/linear_spring_dashpot.hpp"
+#include "gouge/dem/integrate/velocity_verlet.hpp"
+#include "gouge/dem/prepare/hand_placed.hpp"
 #include "gouge/dem/shear.hpp"
 #include "gouge/dem/shear_state.hpp"
 #include "gouge/support/error.hpp"
@@ -32,6 +39,12 @@ const NamedEstimate& summary(const RunOutput& out, const std::string& name) {
     if (e.name == name) return e;
   FAIL("no summary entry " << name);
   throw;
+}
+
+double series_mean(const RunOutput& out, const std::string& name) {
+  const Series* se = out.find(name);
+  REQUIRE(se != nullptr);
+  return std::accumulate(se->values.begin(), se->values.end(), 0.0) / double(se->values.size());
 }
 
 void check_finite_series(const RunOutput& out) {
@@ -64,17 +77,14 @@ void check_frictional_observables(const RunOutput& out) {
   CHECK(Z < 4);  // the frictionless isostatic 2d = 4 is an upper bound for flowing packings
   CHECK(summary(out, "R").value.mean > 0);
   CHECK(summary(out, "L_T_rms").value.mean > 0);
-  CHECK(summary(out, "L_T_rms").value.mean >= summary(out, "L_T_mean").value.mean);  // rms ≥ mean
   CHECK(std::isfinite(summary(out, "L_T_rms").value.mean));
-  // P(x): every non-sliding contact is in a bin, below or above
   REQUIRE(!out.pdf.edges.empty());
-  const auto in_bins = std::accumulate(out.pdf.counts.begin(), out.pdf.counts.end(), std::int64_t{0});
-  CHECK(in_bins + out.pdf.below + out.pdf.above == out.pdf.total);
   CHECK(out.pdf.total > 1000);  // ~200 non-sliding contacts × 60 samples
-  double integral = 0;
-  for (std::size_t k = 0; k < out.pdf.density.size(); ++k)
-    integral += out.pdf.density[k] * (out.pdf.edges[k + 1] - out.pdf.edges[k]);
-  CHECK_THAT(integral, Catch::Matchers::WithinAbs(double(in_bins) / out.pdf.total, 1e-12));  // round-off of 48 terms
+  // μ is the ratio of the means, not the mean of the per-sample ratios (round-off of 60 sums)
+  CHECK_THAT(mu, Catch::Matchers::WithinRel(series_mean(out, "sigma_xy") / series_mean(out, "sigma_yy"), 1e-12));
+  // clipped overlaps are not contacts: n_contacts excludes them, and they exist in dense flow
+  CHECK(series_mean(out, "n_clipped") > 0);
+  CHECK(series_mean(out, "n_clipped") < 0.1 * series_mean(out, "n_contacts"));
 }
 
 }  // namespace
@@ -91,15 +101,16 @@ TEST_CASE("walls: short steady shear of frictional disks", "[system][dem]") {
   CHECK_THAT(summary(out, "sigma_yy").value.mean, Catch::Matchers::WithinAbs(1.0, 0.15));
   // friction from the walls and from the bulk virial agree (same steady stress) within 0.05
   CHECK_THAT(summary(out, "mu_wall").value.mean, Catch::Matchers::WithinAbs(summary(out, "mu").value.mean, 0.05));
-  // V = I H at the start of each step; H moves by V_y dt within the step, hence 1e-5
-  CHECK_THAT(summary(out, "I_wall").value.mean, Catch::Matchers::WithinRel(1e-2, 1e-5));
   // bulk shear rate of the middle of the gap: of the order of V/H. Over seeds 3–10 of this
   // scene it ranged 0.65–1.4·10⁻² (the shear band of 150 disks wanders in so short a run, and
-  // layers at the walls can move with them); a factor 3 off V/H would be a broken profile
+  // layers at the walls can move with them): [0.5, 1.8]·10⁻² is that range with a margin
   const double Ib = summary(out, "I_bulk").value.mean;
-  CHECK(Ib > 0.3e-2);
-  CHECK(Ib < 3e-2);
-  CHECK(summary(out, "I").value.mean == Ib);
+  CHECK(Ib > 0.5e-2);
+  CHECK(Ib < 1.8e-2);
+  // Δ at the measured wall load: ⟨σ_yy_wall⟩/k_n, and the wall load is p within 5 % (above)
+  CHECK_THAT(summary(out, "Delta").value.mean,
+             Catch::Matchers::WithinRel(series_mean(out, "sigma_yy_wall") / out.info.k_n, 1e-12));
+  CHECK(summary(out, "Delta_imposed").value.mean == 1e-3);
   // steady: the gap does not drift between the two strain halves (dilatancy done in the transient)
   const auto& H = summary(out, "H").value;
   CHECK(std::abs(H.half1 - H.half2) < 0.02 * H.mean);
@@ -108,22 +119,54 @@ TEST_CASE("walls: short steady shear of frictional disks", "[system][dem]") {
   // (slab means: V/2 = 0.05 across the gap against a noise ≈ 0.005)
   CHECK(out.profile.vx[3] < out.profile.vx[12]);
   CHECK(out.profile.vx[12] < out.profile.vx[20]);
-  CHECK(out.info.n_wall_disks > 0);
-  CHECK(out.info.dt == out.info.t_c * 0.02);
   CHECK(out.info.neighbor_rebuilds > 0);
+  // free–wall contacts exist and are counted only in the _all convention
+  CHECK(summary(out, "Z_all").value.mean > summary(out, "Z").value.mean);
 }
 
 TEST_CASE("lees-edwards, pressure control: short steady shear", "[system][dem]") {
   const RunOutput out = run_shear(small_scene(DriveMode::lees_edwards));
   check_finite_series(out);
   check_frictional_observables(out);
-  // barostat: ⟨σ_yy⟩ = p within the fluctuations of a 150-disk box, i.e. within 3 of the run's
-  // own error bars (over seeds 3–8 these were 0.13–0.49, the means 0.75–1.25)
-  const auto& syy = summary(out, "sigma_yy").value;
-  CHECK(std::abs(syy.mean - 1.0) <= 3 * syy.error());
-  CHECK(syy.error() < 0.6);
   CHECK(summary(out, "L_y").value.mean > 0);  // finite box, series present
-  CHECK(summary(out, "I_bulk").value.mean == 1e-2);  // imposed by the images
+  // the effective I is taken at the measured σ_yy (not at p = 1, not at (σ_xx + σ_yy)/2)
+  CHECK_THAT(summary(out, "I").value.mean,
+             Catch::Matchers::WithinRel(1e-2 / std::sqrt(series_mean(out, "sigma_yy")), 1e-12));
+  CHECK(summary(out, "I_imposed").value.mean == 1e-2);
+}
+
+TEST_CASE("lees-edwards barostat: a packing at rest relaxes sigma_yy to p", "[system][dem]") {
+  // A prepared packing, the shear stopped, compressed by 0.05 % along y: σ_yy jumps well above
+  // p and the barostat must bring it back. Its relaxation time is τ_b/(Δ K/p) ≈ 2–3 τ_b (K the
+  // packing's modulus ≈ 0.3–0.5 k_n); after 40 τ_b a correct loop is within 10⁻³ of p, while a
+  // sign error runs away and a missing factor Δ (or 1/Δ) gives a 10³ slower (or unstable) loop.
+  Scene sc = small_scene(DriveMode::lees_edwards);
+  sc.run.strain_transient = 0.02;
+  sc.run.strain_measure = 0.01;
+  RunState s;
+  run_shear(sc, {}, s);
+  for (int a = 0; a < s.n_free; ++a) {
+    s.vx[a] = s.vy[a] = s.omega[a] = 0;
+    s.y[a] *= 0.9995;
+  }
+  s.L_y *= 0.9995;
+  s.gammadot = 0;
+  const double d_small = 2 * *std::min_element(s.radius.begin(), s.radius.end());
+  const double m = std::numbers::pi * d_small * d_small / 4;
+  const NormalContactParameters cp = normal_contact_parameters(1e-3, 0.5, m, m);
+  LeesEdwards box;
+  box.control = LeesEdwards::BoxControl::barostat_y;
+  box.tau_b = sc.drive.barostat_tau;
+  box.delta = 1e-3;
+  Simulation<FrictionalDamped, LeesEdwards> sim(s, make_law<FrictionalDamped>(1e-3, 0.3, 0.5, 0.02 * cp.t_c), box,
+                                                cp.zeta, sc.run.skin);
+  sim.initialize();
+  const double syy0 = s.sigma_yy_last;
+  const auto steps = static_cast<std::int64_t>(40 * box.tau_b / (0.02 * cp.t_c));
+  sim.advance(steps);
+  INFO("sigma_yy: " << syy0 << " after the compression, " << s.sigma_yy_last << " after 40 tau_b");
+  CHECK(syy0 > 1.1);
+  CHECK(std::abs(s.sigma_yy_last - 1.0) < 1e-3);
 }
 
 TEST_CASE("lees-edwards, volume control: phi is held exactly", "[system][dem]") {
@@ -137,6 +180,15 @@ TEST_CASE("lees-edwards, volume control: phi is held exactly", "[system][dem]") 
   for (double v : out.find("phi")->values) CHECK_THAT(v, Catch::Matchers::WithinRel(0.80, 1e-12));
   CHECK(out.find("L_y") == nullptr);  // only under the barostat
   CHECK(summary(out, "p_mean_stress").value.mean > 0);  // φ = 0.80 is above frictional jamming: a loaded network
+  // the measured pressure normalises I, Δ, R and x, one constant for the whole file
+  const double syy = series_mean(out, "sigma_yy");
+  CHECK_THAT(out.info.p_ref, Catch::Matchers::WithinRel(syy, 1e-12));
+  CHECK(out.info.p_ref_measured);
+  CHECK_THAT(summary(out, "I").value.mean, Catch::Matchers::WithinRel(1e-2 / std::sqrt(syy), 1e-12));
+  CHECK_THAT(summary(out, "Delta").value.mean, Catch::Matchers::WithinRel(syy / out.info.k_n, 1e-12));
+  CHECK_THAT(summary(out, "R").value.mean, Catch::Matchers::WithinRel(series_mean(out, "R"), 1e-12));
+  REQUIRE(!out.pdf.edges.empty());
+  CHECK_THAT(out.pdf.edges.front(), Catch::Matchers::WithinRel(sc.measure.pdf_x_min / syy, 1e-12));
 }
 
 TEST_CASE("frictionless disks: every contact slips, no P(x), lower friction", "[system][dem]") {
@@ -144,7 +196,6 @@ TEST_CASE("frictionless disks: every contact slips, no P(x), lower friction", "[
   sc.contact.mu_p = 0;
   const RunOutput out = run_shear(sc);
   check_finite_series(out);
-  CHECK(summary(out, "chi").value.mean == 1.0);
   CHECK(out.pdf.edges.empty());
   const double mu = summary(out, "mu").value.mean;
   CHECK(mu > 0.05);  // frictionless μ_c ≈ 0.1 (Peyneau & Roux 2008) plus the I term

@@ -120,7 +120,8 @@ TEST_CASE("Coulomb cap: stick below, slide at the cone, flag from the cap itself
     auto f = law(s, xi);
     CHECK(f.sliding);
     CHECK_THAT(std::abs(f.f_t), WithinRel(mu * f.f_n, 1e-15));
-    CHECK(f.f_t < 0);  // opposes the slip
+    // the ratchet leaves spring and force consistent, f_T = −k_t ξ (a sign slip of the capped ξ fails it)
+    CHECK(f.f_t == -k_t * xi);
     CHECK_THAT(xi, WithinRel(mu * f.f_n / k_t, 1e-15));
     // steady sliding: every further evaluation is flagged, although |f_T| = μ f_N up to round-off
     for (int k = 0; k < 1000; ++k) {
@@ -130,7 +131,10 @@ TEST_CASE("Coulomb cap: stick below, slide at the cone, flag from the cap itself
     }
     // reversing the slip unloads the spring: sticking again, no tolerance involved
     s.g_t = -1.0;
+    const double xi_capped = xi;
     auto f3 = law(s, xi);
     CHECK_FALSE(f3.sliding);
+    // from the capped spring: ξ = ξ_cap + g_t dt (a spring reset at the cap would give −k_t g_t dt)
+    CHECK_THAT(f3.f_t, WithinRel(-k_t * (xi_capped - 1.0 * dt), 1e-14));
   }
 }

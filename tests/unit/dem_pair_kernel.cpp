@@ -1,13 +1,15 @@
 // The pair kernel of the force loop (integrate/velocity_verlet.hpp): the series for the
 // mid-step tangent's norm stays within its stated bound, and the vectorised loop of plain steps
 // gives the same bits as the scalar loop of sample steps, rare pairs (onsets, fast pairs)
-// included. In a build without AVX2 both steps run the scalar loop, and the second test then
-// checks sampling against itself only.
+// included. In a build without AVX2 both steps run the scalar loop: the comparison then only
+// checks the sampling instantiation against the plain scalar one, and a third test case
+// reports the vectorised loop as skipped.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "dem_helpers.hpp"
+#include "skip.hpp"
 
 using namespace gouge::dem;
 using namespace gouge::dem::testing;
@@ -45,3 +47,9 @@ TEST_CASE("pair kernel: vectorised plain steps and scalar sample steps give iden
   CHECK(s1.pairs.xi == s2.pairs.xi);
   CHECK(contacts > 400);  // the gas collides: onsets and fast pairs occur
 }
+
+#if !defined(__AVX2__)
+TEST_CASE("pair kernel: the vectorised pair loop (needs AVX2)", "[unit][dem]") {
+  gouge::testing::skip_test("this build has no AVX2 (GOUGE_NATIVE=OFF or an older CPU): the vectorised pair loop is not built");
+}
+#endif

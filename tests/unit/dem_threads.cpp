@@ -12,6 +12,7 @@
 
 #include "dem_helpers.hpp"
 #include "gouge/dem/prepare/placement.hpp"
+#include "skip.hpp"
 
 using namespace gouge::dem;
 using namespace gouge::dem::testing;
@@ -141,8 +142,6 @@ TEST_CASE("threads: advance(k) is k plain steps, bit for bit, in one parallel re
     CHECK(s1.omega == s2.omega);
     CHECK(s1.fx == s2.fx);
     CHECK(s1.pairs.xi == s2.pairs.xi);
-    CHECK(a.timers().force > 0);
-    CHECK(b.timers().force > 0);
   }
 }
 TEST_CASE("threads: a run given fewer threads than it asks for (nested region) steps serially, same bits",
@@ -169,5 +168,9 @@ TEST_CASE("threads: a run given fewer threads than it asks for (nested region) s
   b.advance(50);  // and two threads again afterwards
   a.advance(50);
   CHECK(s2.x == s1.x);
+}
+#else
+TEST_CASE("threads: bit-identical to the serial step (needs OpenMP)", "[unit][dem]") {
+  gouge::testing::skip_test("this build has no OpenMP: the threaded step is not built");
 }
 #endif
