@@ -37,6 +37,28 @@ if(GOUGE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# The Python module (python/, `import gouge`): ON when pybind11 is found. It is built for
+# Debian's interpreter by default (/usr/bin/python3 sees python3-numpy; another python3 first
+# on PATH may not): override with -DPython_EXECUTABLE=... Its libraries are linked into a
+# shared module, so with GOUGE_PYTHON every library is compiled position-independent (without
+# semantic interposition, so inlining is unchanged).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the gouge module and its tests")
+endif()
+find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+option(GOUGE_PYTHON "Build the Python module in python/ (needs pybind11-dev)" ${pybind11_FOUND})
+if(GOUGE_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "GOUGE_PYTHON=ON needs pybind11 (apt-get install pybind11-dev) and Python "
+                        "headers for ${Python_EXECUTABLE} (python3-dev)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # Code version recorded in every output file: project version plus the git commit.
 execute_process(COMMAND git describe --always --dirty --abbrev=12
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -54,6 +76,9 @@ add_subdirectory(cli)
 
 enable_testing()
 add_subdirectory(tests)
+if(GOUGE_PYTHON)
+  add_subdirectory(python)
+endif()
 if(GOUGE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

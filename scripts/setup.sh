@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Install gouge's build and test dependencies from Debian's packages (Debian 12, as root
 # or with sudo). Only what is missing is installed, so a second run takes a second.
-#   scripts/setup.sh            build + test dependencies (what CI needs)
+#   scripts/setup.sh            build + test dependencies (what CI needs; with the Python module)
 #   scripts/setup.sh --figures  also Python, Jupyter and Snakemake for figures and sweeps
 set -euo pipefail
 
 packages=(cmake g++ make pkg-config
           libeigen3-dev libgsl-dev libboost-dev libhdf5-dev hdf5-tools
           catch2 libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
-          libbenchmark-dev)
+          libbenchmark-dev
+          pybind11-dev python3-dev python3-numpy python3-pytest)   # the Python module and its tests
 if [[ "${1:-}" == "--figures" ]]; then
   packages+=(python3-h5py python3-matplotlib python3-numpy python3-scipy
              jupyter-nbconvert python3-nbclient python3-ipykernel snakemake)

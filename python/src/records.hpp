@@ -1,0 +1,12 @@
+#pragma once
+// A run file as Python sees it (shared by gouge.shear and gouge.read_run): the fits reader's
+// RunRecord as a dict of floats, strings and numpy arrays. See runs.cpp.
+#include <pybind11/pybind11.h>
+
+#include "gouge/fits/sweep.hpp"
+
+namespace gouge::python {
+
+pybind11::dict run_record_dict(const fits::RunRecord& r);
+
+}  // namespace gouge::python

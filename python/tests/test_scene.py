@@ -1,0 +1,134 @@
+"""gouge.Scene and gouge.shear against `gouge shear` on the same scene: the same resolved scene,
+the same error messages, the same bits in the run's summary; progress, Ctrl-C, no half file."""
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import gouge
+from conftest import TINY_DICT, TINY_SCENE, gouge_cli
+
+
+def no_file_like(out):
+    return not any(p.name.startswith(out.name) for p in out.parent.iterdir())
+
+
+def test_dict_file_and_text_give_the_same_scene(tiny_scene_file):
+    from_file = gouge.Scene.load(tiny_scene_file)
+    assert gouge.Scene(TINY_DICT) == from_file
+    assert gouge.Scene.from_toml(TINY_SCENE) == from_file
+    dotted = {f"{s}.{k}": v for s, keys in TINY_DICT.items() for k, v in keys.items()}
+    assert gouge.Scene(dotted) == from_file
+    assert from_file["particles.n"] == 64 and from_file["drive.mode"] == "lees-edwards"
+    assert gouge.Scene(from_file.to_dict()) == from_file
+    assert gouge.Scene.from_toml(from_file.to_toml()) == from_file
+    numpy_values = gouge.Scene({"contact": {"mu_p": np.float64(0.1)}, "particles": {"n": np.int64(64)}})
+    assert numpy_values["contact.mu_p"] == 0.1 and numpy_values["particles.n"] == 64
+    defaults = {k["name"]: k["default"] for k in gouge.Scene.keys()}
+    assert str(gouge.Scene()["particles.n"]) == defaults["particles.n"]
+
+
+def test_overrides_are_the_cli_set(tiny_scene_file, tmp_path):
+    a = gouge.Scene.load(tiny_scene_file, overrides={"contact.mu_p": 0, "measure.pdf_x": False})
+    b = gouge.Scene.load(tiny_scene_file, overrides=["contact.mu_p=0", "measure.pdf_x=false"])
+    assert a == b and a["contact.mu_p"] == 0.0 and a["measure.pdf_x"] is False
+    assert gouge.Scene.load(tiny_scene_file).with_overrides({"contact.mu_p": 0, "measure.pdf_x": False}) == a
+
+
+@pytest.mark.parametrize("bad_toml,bad_dict", [
+    ("[contact]\nmu_p = -1\n", {"contact": {"mu_p": -1}}),
+    ("[contact]\nmu = 1\n", {"contact": {"mu": 1}}),
+    ("[particles]\nn = 1.5\n", {"particles": {"n": 1.5}}),
+    ("[drive]\nmode = \"sideways\"\n", {"drive.mode": "sideways"}),
+    ("[nonsense]\nx = 1\n", {"nonsense": {"x": 1}}),
+])
+def test_errors_are_the_cli_messages(tmp_path, bad_toml, bad_dict):
+    scene = tmp_path / "bad.toml"
+    scene.write_text(bad_toml)
+    out = tmp_path / "bad.h5"
+    status, _, err = gouge_cli("shear", scene, "--out", out, check=False)
+    assert status == 2 and no_file_like(out)
+    with pytest.raises(gouge.ConfigError) as e:
+        gouge.Scene(bad_dict)
+    assert f"gouge: error: {e.value}\n" == err
+    with pytest.raises(gouge.ConfigError):
+        gouge.shear(bad_dict, out)
+    assert no_file_like(out)
+
+
+def test_bad_override_is_the_cli_message(tiny_scene_file, tmp_path):
+    out = tmp_path / "o.h5"
+    status, _, err = gouge_cli("shear", tiny_scene_file, "--out", out, "--set", "run.threads=0", check=False)
+    assert status == 2
+    with pytest.raises(gouge.ConfigError) as e:
+        gouge.Scene.load(tiny_scene_file, overrides={"run.threads": 0})
+    assert e.value.key == "run.threads" and f"gouge: error: {e.value}\n" == err
+
+
+def test_shear_gives_the_cli_run_bit_for_bit(tiny_scene_file, tmp_path):
+    cli_out = tmp_path / "cli.h5"
+    gouge_cli("shear", tiny_scene_file, "--out", cli_out, "--quiet")
+    seen = []
+    run = gouge.shear(TINY_DICT, tmp_path / "py.h5", progress=seen.append)
+    cli = gouge.read_run(cli_out)
+    assert run["path"] == str(tmp_path / "py.h5")
+    assert set(run["summary"]) == set(cli["summary"]) and "mu" in run["summary"]
+    for name, m in cli["summary"].items():  # same scene, seed and threads: identical bits
+        assert run["summary"][name]["value"] == m["value"] or (np.isnan(m["value"]) and np.isnan(run["summary"][name]["value"])), name
+        assert run["summary"][name]["error"] == m["error"] or np.isnan(m["error"]), name
+    assert run["numbers"] == {k: v for k, v in cli["numbers"].items()}
+    assert {p["phase"] for p in seen} == {"prepare", "transient", "measure"}
+    assert run["info"]["steps_measure"] > 0 and run["info"]["particle_steps_per_second"] > 0
+
+
+def _long_scene():
+    return gouge.Scene(TINY_DICT, overrides={"run.strain_measure": 1000.0})
+
+
+def test_ctrl_c_stops_the_run_cleanly_and_the_gil_is_free(tmp_path):
+    out = tmp_path / "interrupted.h5"
+    ticks = []
+    stop = threading.Event()
+
+    def count():  # runs only if shear released the GIL
+        while not stop.is_set():
+            ticks.append(1)
+            time.sleep(0.01)
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.monotonic()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            gouge.shear(_long_scene(), out)
+    finally:
+        stop.set()
+        counter.join()
+        timer.cancel()
+    assert time.monotonic() - t0 < 30  # stopped at a progress report, not at the end of 1000 strain
+    assert len(ticks) > 20
+    assert no_file_like(out)
+
+
+def test_an_exception_in_progress_stops_the_run(tmp_path):
+    out = tmp_path / "stopped.h5"
+
+    def progress(p):
+        if p["phase"] == "transient":
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        gouge.shear(_long_scene(), out, progress=progress)
+    assert no_file_like(out)
+
+
+def test_read_run_refuses_other_files(tmp_path):
+    bad = tmp_path / "bad.h5"
+    bad.write_text("not hdf5")
+    with pytest.raises(gouge.IoError, match="bad.h5"):
+        gouge.read_run(bad)
