@@ -40,8 +40,8 @@ endif()
 # The Python module (python/, `import gouge`): ON when pybind11 is found. It is built for
 # Debian's interpreter by default (/usr/bin/python3 sees python3-numpy; another python3 first
 # on PATH may not): override with -DPython_EXECUTABLE=... Its libraries are linked into a
-# shared module, so with GOUGE_PYTHON every library is compiled position-independent (without
-# semantic interposition, so inlining is unchanged).
+# shared module, so python/CMakeLists.txt compiles gouge_dem, gouge_theory and gouge_fits
+# position-independent (the executables are unchanged).
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the gouge module and its tests")
 endif()
@@ -55,8 +55,6 @@ if(GOUGE_PYTHON)
     message(FATAL_ERROR "GOUGE_PYTHON=ON needs pybind11 (apt-get install pybind11-dev) and Python "
                         "headers for ${Python_EXECUTABLE} (python3-dev)")
   endif()
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-  add_compile_options(-fno-semantic-interposition)
 endif()
 
 # Code version recorded in every output file: project version plus the git commit.

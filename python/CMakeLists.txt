@@ -4,6 +4,13 @@
 #   PYTHONPATH=build/python /usr/bin/python3 -c 'import gouge'
 # works after `cmake --build build`, and `cmake --install build` puts the package under
 # ${CMAKE_INSTALL_PREFIX}/${GOUGE_PYTHON_INSTALL_DIR}.
+# The libraries go into a shared module: position-independent code, without semantic
+# interposition so that calls inside a library may still be inlined.
+foreach(lib gouge_dem gouge_theory gouge_fits)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
+endforeach()
+
 file(GLOB core_sources CONFIGURE_DEPENDS src/*.cpp)
 pybind11_add_module(gouge_python MODULE ${core_sources})
 set_target_properties(gouge_python PROPERTIES

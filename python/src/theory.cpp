@@ -409,14 +409,18 @@ py::dict flow_curve(const py::args& args, const py::kwargs& kwargs) {
   fo.I_min = a.number("I_min");
   fo.I_max = a.number("I_max");
   return Broadcast(a.inputs).run(
-      columns({"I_star", "mu_star", "mu_I0", "Delta_mu_hyst", "mu_static", "mu_start", "I_barrier", "mu_stop",
-               "mu_rest", "I_start"},
-              {}, {"has_minimum", "has_start_jump"}),
+      columns({"I_barrier", "mu_barrier", "I_star", "mu_star", "mu_I0", "Delta_mu_hyst", "mu_static", "mu_start",
+               "mu_stop", "mu_rest", "hysteresis_width", "I_start", "I_drop"},
+              {"regime", "n_extrema"},
+              {"has_creep_maximum", "has_minimum", "Delta_mu_hyst_defined", "has_start_jump", "drops_to_creep"}),
       [c, fo](const double* in, double* out) {
         const th::FlowCurveFeatures f = th::analyze_flow_curve(make_law(in, c), fo);
-        const double v[] = {f.I_star,    f.mu_star, f.mu_I0,  f.Delta_mu_hyst,         f.mu_static,
-                            f.mu_start,  f.I_barrier, f.mu_stop, f.mu_rest, f.I_start,
-                            f.has_minimum ? 1.0 : 0.0, f.has_start_jump ? 1.0 : 0.0};
+        auto flag = [](bool b) { return b ? 1.0 : 0.0; };
+        const double v[] = {f.I_barrier, f.mu_barrier, f.I_star, f.mu_star, f.mu_I0, f.Delta_mu_hyst,
+                            f.mu_static, f.mu_start, f.mu_stop, f.mu_rest, f.hysteresis_width, f.I_start,
+                            f.I_drop, static_cast<double>(f.regime), static_cast<double>(f.extrema.size()),
+                            flag(f.has_creep_maximum), flag(f.has_minimum), flag(f.Delta_mu_hyst_defined),
+                            flag(f.has_start_jump), flag(f.drops_to_creep)};
         std::copy(std::begin(v), std::end(v), out);
       });
 }
@@ -621,12 +625,16 @@ void bind_theory(py::module_& outer) {
             mu_spec(), law_options(), "dict of arrays: s, chi, g, mu, residual, iterations")
             .c_str());
   m.def("flow_curve", &flow_curve,
-        doc("Features of the flow curve mu(I) of Eq. 2 (Fig. 1a, 1d, SI Fig. A.1) per parameter point: the\n"
-            "minimum I_star, mu_star, Delta_mu_hyst = mu(I0) - mu(I_star), mu_static = mu(0+), mu_start,\n"
-            "mu_stop, mu_rest, I_barrier, I_start. As `gouge theory mu --summary`. Dimensionless.",
+        doc("Features of the flow curve mu(I) of Eq. 2 (Fig. 1a, 1d, 6b, SI Fig. A.1) per parameter point, as a\n"
+            "slow stress ramp sees them: regime (0 monotonic, 1 weakening, 2 creep), the creep maximum\n"
+            "(I_barrier, mu_barrier), the minimum (I_star, mu_star), Delta_mu_hyst = mu(I0) - mu(I_star)\n"
+            "(defined when I0 < I_star), mu_static = mu(0+), mu_start, mu_stop, mu_rest, the loop's width\n"
+            "mu_start - mu_stop, I_start, I_drop. As `gouge theory mu --summary`. Dimensionless.",
             law_spec(), flow_options(),
-            "dict of arrays: I_star, mu_star, mu_I0, Delta_mu_hyst, mu_static, mu_start, I_barrier, mu_stop,\n"
-            "    mu_rest, I_start (floats), has_minimum, has_start_jump (bools)")
+            "dict of arrays: I_barrier, mu_barrier, I_star, mu_star, mu_I0, Delta_mu_hyst, mu_static,\n"
+            "    mu_start, mu_stop, mu_rest, hysteresis_width, I_start, I_drop (floats); regime, n_extrema\n"
+            "    (ints); has_creep_maximum, has_minimum, Delta_mu_hyst_defined, has_start_jump,\n"
+            "    drops_to_creep (bools)")
             .c_str());
   m.def("loop", &loop,
         doc("The hysteresis loop of Fig. 1a as dynamics, tau dI/dt = mu_app(t) - mu(I), mu_app ramped from\n"

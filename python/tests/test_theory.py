@@ -58,9 +58,12 @@ def test_mu_matches_cli_for_every_chi_model(model, extra):
 def test_flow_curve_matches_cli_summary():
     cli = cli_table("mu", "--summary", "--chi", "noise", "--V", "0,1e-6,1e-5")
     py = gouge.theory.flow_curve(chi="noise", V=cli["V"])
-    assert_columns(py, cli, ["I_star", "mu_star", "Delta_mu_hyst", "mu_static", "mu_start", "mu_stop",
-                             "mu_rest", "I_start"])
-    np.testing.assert_array_equal(py["has_minimum"], cli["has_minimum"] == 1)
+    assert_columns(py, cli, ["I_barrier", "mu_barrier", "I_star", "mu_star", "Delta_mu_hyst", "mu_static",
+                             "mu_start", "mu_stop", "mu_rest", "hysteresis_width", "I_start", "I_drop"])
+    np.testing.assert_array_equal(py["regime"], cli["regime"])
+    np.testing.assert_array_equal(py["n_extrema"], cli["n_extrema"])
+    for flag in ["has_creep_maximum", "has_minimum", "Delta_mu_hyst_defined", "has_start_jump", "drops_to_creep"]:
+        np.testing.assert_array_equal(py[flag], cli[flag] == 1, err_msg=flag)
 
 
 def test_loop_trace_and_summary_match_cli():
