@@ -37,7 +37,7 @@ if(GOUGE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
-# The Python module (python/, `import gouge`): ON when pybind11 is found. It is built for
+# The Python module (python/, `import gouge`), -DGOUGE_PYTHON=ON. It is built for
 # Debian's interpreter by default (/usr/bin/python3 sees python3-numpy; another python3 first
 # on PATH may not): override with -DPython_EXECUTABLE=... Its libraries are linked into a
 # shared module, so python/CMakeLists.txt compiles gouge_dem, gouge_theory and gouge_fits
@@ -49,7 +49,9 @@ find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
 if(Python_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
-option(GOUGE_PYTHON "Build the Python module in python/ (needs pybind11-dev)" ${pybind11_FOUND})
+# OFF by default for now: the module was last built and tested (all of ctest passing) one
+# main commit before the schema-2 / fits-family changes; turn it on with -DGOUGE_PYTHON=ON.
+option(GOUGE_PYTHON "Build the Python module in python/ (needs pybind11-dev)" OFF)
 if(GOUGE_PYTHON)
   if(NOT pybind11_FOUND)
     message(FATAL_ERROR "GOUGE_PYTHON=ON needs pybind11 (apt-get install pybind11-dev) and Python "

@@ -20,6 +20,7 @@
 #include "gouge/fits/analysis.hpp"
 #include "gouge/fits/chi_fit.hpp"
 #include "gouge/fits/collapse.hpp"
+#include "gouge/fits/family.hpp"
 #include "gouge/fits/power_law.hpp"
 #include "gouge/fits/report.hpp"
 #include "gouge/fits/sweep.hpp"
@@ -298,7 +299,9 @@ py::list family_points(const std::filesystem::path& dir, const std::string& quan
   std::map<std::string, double> delta_of;
   for (const auto& r : table.runs) delta_of[r.path.filename().string()] = r.delta();
   py::list out;
-  for (const auto& [family, runs] : fits::group_families(table)) {
+  for (const auto& fam : fits::group_families(table)) {
+    const std::string& family = fam.label;
+    const auto& runs = fam.runs;
     std::vector<fits::ExcludedPoint> excluded;
     const fits::Points p = fits::quantity_points(runs, quantity, vs == "s", &excluded);
     std::vector<double> delta(p.size(), nan);

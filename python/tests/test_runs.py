@@ -22,7 +22,7 @@ def sweep(tmp_path_factory):
             s = I / delta**0.25
             chi = 0.5 * s**0.4 * (1 + 0.02 * rng.standard_normal())
             mu = 0.3 - 0.02 * np.log10(I / INERTIAL[0]) + 0.5 * I
-            summary = {"I": {"value": I, "error": 1e-3 * I},
+            summary = {"I": {"value": I, "error": 1e-3 * I}, "Delta": {"value": delta, "error": 0.0},
                        "chi": {"value": chi, "error": 0.02 * chi, "half1": chi * 1.01, "half2": chi * 0.99,
                                "samples": 100},
                        "L_T_rms": {"value": 2 / chi, "error": 0.04 / chi},
