@@ -2,6 +2,7 @@
 // Every numeric flag takes a value, a list a,b,c or a range lo:hi:Nlog|Nlin; the output has one
 // row per point of the Cartesian product (I varying fastest), each row carrying all its
 // parameters. The physics is in gouge_theory; this file only maps flags to its structs.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -77,6 +78,12 @@ class Grid {
       value = *v;
       scalar_from_file_.push_back(key);
     }
+  }
+  // The flag of `column` if it was typed on the command line ("" otherwise).
+  std::string given_flag(const std::string& column) const {
+    for (const auto& p : params_)
+      if (p->column == column && p->option->count() > 0) return p->flag;
+    return "";
   }
   bool has_column(const std::string& column) const {
     for (const auto& p : params_)
@@ -264,13 +271,13 @@ void register_closure(CLI::App* theory) {
       g->resolve();
       if (!pdf->empty()) {
         const th::TabulatedPdf P = th::io::read_run_pdf(*pdf);
-        th::io::Table t("closure_pdf", {"I", "Delta", "s", "chi", "L_T", "R", "delta_f", "delta_f_below_table", "Q",
+        th::io::Table t("closure_pdf", {"I", "Delta", "s", "chi", "chi_above_1", "L_T", "R", "delta_f", "delta_f_below_table", "Q",
                                         "chi_c", "C_R", "C_L", "iterations", "residual"});
         g->for_each([&] {
           const th::ClosureParams p = closure_params(*g);
           const th::TabulatedClosureSolution r = th::solve_tabulated_closure((*g)["I"], p, P, s->options());
           require_converged(r.converged, "Eq. 7 closure at " + th::detail::point((*g)["I"], p), r.residual);
-          t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.L_T, r.R, r.delta_f, r.delta_f_below_table ? 1.0 : 0.0, p.Q,
+          t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.chi > 1.0 ? 1.0 : 0.0, r.L_T, r.R, r.delta_f, r.delta_f_below_table ? 1.0 : 0.0, p.Q,
                      p.chi_c, p.C_R, p.C_L, static_cast<double>(r.iterations), r.residual});
         });
         provenance(t, "closure --pdf", *g, *s);
@@ -281,14 +288,14 @@ void register_closure(CLI::App* theory) {
         emit(*o, t);
         return;
       }
-      th::io::Table t("closure", {"I", "Delta", "s", "chi", "L_T", "R", "delta_f", "Q", "theta_s", "chi_c", "C_R",
-                                  "C_L", "C_chi", "iterations", "residual"});
+      th::io::Table t("closure", {"I", "Delta", "s", "chi", "chi_above_1", "L_T", "R", "delta_f", "Q", "theta_s",
+                                  "chi_c", "C_R", "C_L", "C_chi", "iterations", "residual"});
       g->for_each([&] {
         const th::ClosureParams p = closure_params(*g);
         const th::ClosureSolution r = th::solve_closure((*g)["I"], p, s->options());
         require_converged(r.converged, "closure at " + th::detail::point((*g)["I"], p), r.residual);
-        t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.L_T, r.R, r.delta_f, p.Q, p.theta_s, p.chi_c, p.C_R, p.C_L,
-                   p.C_chi, static_cast<double>(r.iterations), r.residual});
+        t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.chi > 1.0 ? 1.0 : 0.0, r.L_T, r.R, r.delta_f, p.Q, p.theta_s,
+                   p.chi_c, p.C_R, p.C_L, p.C_chi, static_cast<double>(r.iterations), r.residual});
       });
       provenance(t, "closure", *g, *s);
       emit(*o, t);
@@ -316,12 +323,12 @@ void register_finite_size(CLI::App* theory) {
   app->callback([g, o, s] {
     try {
       g->resolve();
-      th::io::Table t("finite_size", {"I", "Delta", "s", "chi", "Q", "theta_s", "chi_c", "C", "iterations", "residual"});
+      th::io::Table t("finite_size", {"I", "Delta", "s", "chi", "chi_above_1", "Q", "theta_s", "chi_c", "C", "iterations", "residual"});
       g->for_each([&] {
         const th::FiniteSizeParams p{(*g)["Delta"], (*g)["Q"], (*g)["theta_s"], (*g)["chi_c"], (*g)["C"]};
         const th::FiniteSizeSolution r = th::solve_finite_size((*g)["I"], p, s->options());
         require_converged(r.converged, fmt::format("finite-size at I={:g}", (*g)["I"]), r.residual);
-        t.add_row({(*g)["I"], p.Delta, r.s, r.chi, p.Q, p.theta_s, p.chi_c, p.C, static_cast<double>(r.iterations),
+        t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.chi > 1.0 ? 1.0 : 0.0, p.Q, p.theta_s, p.chi_c, p.C, static_cast<double>(r.iterations),
                    r.residual});
       });
       provenance(t, "finite-size", *g, *s);
@@ -362,8 +369,8 @@ void register_noise(CLI::App* theory) {
         g->from_file(app, "--mu-c", "mu_c", *mu_c);
         g->from_file(app, "--b", "b", *b);
         const std::vector<double> dmu = th::io::parse_range("--delta-mu", *delta_mu);
-        th::io::Table t("yield", {"delta_mu", "Delta", "V_yield", "chi_yield", "theta_s", "chi_c", "C_chi", "C_ext",
-                                  "mu_c", "b"});
+        th::io::Table t("yield", {"delta_mu", "Delta", "flows_without_noise", "V_yield", "log10_V_yield", "chi_yield",
+                                  "theta_s", "chi_c", "C_chi", "C_ext", "mu_c", "b"});
         // I and V do not enter: take the first of each so the grid is not repeated.
         std::map<std::vector<double>, bool> seen;
         g->for_each([&] {
@@ -384,8 +391,8 @@ void register_noise(CLI::App* theory) {
               if (e.key() == "b") throw ConfigError("--b", e.what());
               throw;
             }
-            t.add_row({d, n.closure.Delta, y.V, y.chi, n.closure.theta_s, n.closure.chi_c, n.closure.C_chi, n.C_ext,
-                       *mu_c, *b});
+            t.add_row({d, n.closure.Delta, y.flows_without_noise ? 1.0 : 0.0, y.V, y.log10_V, y.chi, n.closure.theta_s,
+                       n.closure.chi_c, n.closure.C_chi, n.C_ext, *mu_c, *b});
           }
         });
         provenance(t, "noise --yield", *g, *s);
@@ -393,7 +400,8 @@ void register_noise(CLI::App* theory) {
         emit(*o, t);
         return;
       }
-      th::io::Table t("noise", {"I", "Delta", "V", "s", "R_tot", "R", "R_ext", "chi", "L_T", "delta_f", "I_dagger", "Q",
+      th::io::Table t("noise", {"I", "Delta", "V", "s", "R_tot", "R", "R_ext", "chi", "chi_above_1", "L_T", "delta_f",
+                                "I_dagger_defined", "I_dagger", "Q",
                                 "theta_s", "chi_c", "C_R", "C_L", "C_chi", "C_ext", "iterations", "residual"});
       g->for_each([&] {
         th::NoiseParams n;
@@ -404,8 +412,9 @@ void register_noise(CLI::App* theory) {
         const th::NoiseSolution r = th::solve_external_noise(I, n, s->options());
         require_converged(r.converged, "noise at " + th::detail::point(I, n.closure), r.residual);
         const th::ClosureParams& c = n.closure;
-        t.add_row({I, c.Delta, n.V, r.s, r.R_tot, r.R, r.R_ext, r.chi, r.L_T, r.delta_f,
-                   th::crossover_inertial_number(n), c.Q, c.theta_s, c.chi_c, c.C_R, c.C_L, c.C_chi, n.C_ext,
+        const bool dagger = c.chi_c == 0.0;  // I† is defined with the χ_c = 0 closure
+        t.add_row({I, c.Delta, n.V, r.s, r.R_tot, r.R, r.R_ext, r.chi, r.chi > 1.0 ? 1.0 : 0.0, r.L_T, r.delta_f,
+                   dagger ? 1.0 : 0.0, dagger ? th::crossover_inertial_number(n) : 0.0, c.Q, c.theta_s, c.chi_c, c.C_R, c.C_L, c.C_chi, n.C_ext,
                    static_cast<double>(r.iterations), r.residual});
       });
       provenance(t, "noise", *g, *s);
@@ -444,6 +453,30 @@ void add_law(CLI::App* app, Grid& g, LawArgs& a) {
   g.add(app, "--a2", "a2", "1", "Eq. A.1 a2 (--chi fit)");
   g.add(app, "--a3", "a3", "0.4", "Eq. A.1 a3 (--chi fit)");
   g.add(app, "--a4", "a4", "1", "Eq. A.1 a4 (--chi fit)");
+}
+
+// A flag typed on the command line that the chosen χ model (or rate term) does not use is an
+// error, not a silently ignored value (e.g. --Q with --chi fit: Eq. A.1 has no Q).
+void check_law_flags(const Grid& g, const LawArgs& a) {
+  const std::map<std::string, std::vector<std::string>> used{
+      {"closure", {"Q", "theta_s", "chi_c", "C_R", "C_L", "C_chi"}},
+      {"finite-size", {"Q", "theta_s", "chi_c", "C"}},
+      {"noise", {"Q", "theta_s", "chi_c", "C_R", "C_L", "C_chi", "V", "C_ext"}},
+      {"fit", {"a1", "a2", "a3", "a4"}}};
+  const std::vector<std::string> model_columns{"Q", "theta_s", "chi_c", "C_R", "C_L", "C_chi", "C", "V", "C_ext",
+                                               "a1", "a2", "a3", "a4"};
+  const auto& mine = used.at(a.chi);
+  for (const auto& c : model_columns) {
+    const std::string flag = g.given_flag(c);
+    if (!flag.empty() && std::find(mine.begin(), mine.end(), c) == mine.end())
+      throw ConfigError(flag, "is not used by --chi " + a.chi + " (it takes " + [&] {
+        std::string l;
+        for (const auto& m : mine) l += (l.empty() ? "" : ", ") + m;
+        return l;
+      }() + ")");
+  }
+  if (const std::string flag = g.given_flag("I1"); !flag.empty() && !a.saturating)
+    throw ConfigError(flag, "is used only with --saturating");
 }
 
 th::FrictionLaw make_law(const Grid& g, const LawArgs& a, const th::SolverOptions& opts) {
@@ -494,6 +527,7 @@ void register_mu(CLI::App* theory) {
   app->callback([=] {
     try {
       g->resolve();
+      check_law_flags(*g, *a);
       std::vector<std::string> pcols = g->columns();
       pcols.erase(pcols.begin());  // I is a result column in both modes
       if (*summary || *extrema) {
@@ -563,7 +597,7 @@ void register_mu(CLI::App* theory) {
         emit(*o, t);
         return;
       }
-      std::vector<std::string> cols{"I", "s", "chi", "g", "mu"};
+      std::vector<std::string> cols{"I", "s", "chi", "chi_above_1", "g", "mu"};
       cols.insert(cols.end(), pcols.begin(), pcols.end());
       cols.push_back("iterations");
       cols.push_back("residual");
@@ -579,7 +613,7 @@ void register_mu(CLI::App* theory) {
         }
         const th::FrictionPoint p = law->evaluate((*g)["I"]);
         require_converged(p.converged, fmt::format("mu at I={:g}", p.I), p.residual);
-        std::vector<double> row{p.I, p.s, p.chi, p.g, p.mu};
+        std::vector<double> row{p.I, p.s, p.chi, p.chi > 1.0 ? 1.0 : 0.0, p.g, p.mu};
         row.insert(row.end(), v.begin(), v.end());
         row.push_back(static_cast<double>(p.iterations));
         row.push_back(p.residual);
@@ -624,6 +658,7 @@ void register_loop(CLI::App* theory) {
   app->callback([=] {
     try {
       g->resolve();
+      check_law_flags(*g, *a);
       const std::vector<std::string> pcols = g->columns();
       std::vector<std::string> cols;
       if (*summary) {

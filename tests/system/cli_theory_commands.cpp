@@ -41,7 +41,7 @@ TEST_CASE("theory CLI: closure CSV has the named columns and the library's value
   REQUIRE(r.status == 0);
   const auto ls = lines(r.out);
   REQUIRE(ls.size() == 1 + 5 * 2);
-  CHECK(ls[0].rfind("I,Delta,s,chi,L_T,R,delta_f,", 0) == 0);
+  CHECK(ls[0].rfind("I,Delta,s,chi,chi_above_1,L_T,R,delta_f,", 0) == 0);
   gouge::theory::ClosureParams p;
   p.chi_c = 0.01;
   p.Delta = 1e-3;

@@ -72,3 +72,22 @@ TEST_CASE("finite-size, noise, yield and loop: bad inputs", "[unit]") {
   lp.tau = -1.0;
   expect_key([&] { run_hysteresis_loop(law, lp); }, "tau");
 }
+
+TEST_CASE("no silent values: yield flags, chi_yield > 1, V overflow", "[unit]") {
+  NoiseParams n;
+  n.closure.chi_c = 0.1;
+  const YieldThreshold free = yield_threshold(1e-3, 0.2, LinearWeakening{}, n);
+  CHECK(free.flows_without_noise);
+  CHECK(free.V == 0.0);
+  NoiseParams q;
+  const YieldThreshold y = yield_threshold(1e-3, 0.2, LinearWeakening{}, q);
+  CHECK_FALSE(y.flows_without_noise);
+  CHECK(y.V > 0.0);
+  CHECK(y.log10_V == Approx(std::log10(y.V)).epsilon(1e-12));
+  // δμ > b μ_c needs χ > 1 at yield: an error naming delta_mu.
+  expect_key([] { yield_threshold(0.1, 0.2, LinearWeakening{}, NoiseParams{}); }, "delta_mu");
+  // θ_s → −1: V underflows; a NumericalError instead of a silent 0.
+  NoiseParams t;
+  t.closure.theta_s = -0.999999;
+  CHECK_THROWS_AS(yield_threshold(1e-3, 0.2, LinearWeakening{}, t), gouge::NumericalError);
+}

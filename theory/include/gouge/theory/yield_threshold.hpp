@@ -10,11 +10,16 @@
 namespace gouge::theory {
 
 struct YieldThreshold {
-  double V = 0;    // threshold amplitude (0: the packing flows without noise)
-  double chi = 0;  // sliding fraction at yield, g(χ) = 1 − δμ/μ_c
+  bool flows_without_noise = false;  // μ_c g(χ_c) <= μ_c − δμ already: no noise needed
+  double V = 0;      // threshold amplitude (0 iff flows_without_noise)
+  double log10_V = 0;  // log10 of it (0 iff flows_without_noise)
+  double chi = 0;    // sliding fraction at yield, g(χ) = 1 − δμ/μ_c, <= 1
 };
 
-// δμ in (0, μ_c); `noise.V` is ignored. Closed form, no iteration.
+// δμ in (0, μ_c); `noise.V` is ignored. Closed form, no iteration. Throws ConfigError("delta_mu")
+// when the yield would need χ > 1 (δμ > b μ_c for g = 1 − bχ: more weakening than sliding
+// every contact gives), and NumericalError when V is not a normal double (θ_s close to −1
+// raises ln V to the power 1/(1+θ_s): V overflows or underflows), naming θ_s and log10 V.
 YieldThreshold yield_threshold(double delta_mu, double mu_c, const Weakening& g, const NoiseParams& noise);
 
 }  // namespace gouge::theory
