@@ -1,4 +1,4 @@
-// The pair kernel of the force loop (integrate/velocity_verlet.hpp): the series for the
+// The pair kernel of the force loop (force/pair_kernel.hpp): the series for the
 // mid-step tangent's norm stays within its stated bound, and the vectorised loop of plain steps
 // gives the same bits as the scalar loop of sample steps, rare pairs (onsets, fast pairs)
 // included. In a build without AVX2 both steps run the scalar loop: the comparison then only
