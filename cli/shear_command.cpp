@@ -27,6 +27,7 @@ struct ShearArgs {
   std::vector<std::string> set;
   bool quiet = false;
   bool list_keys = false;
+  bool print_scene = false;
 };
 
 // The key table of docs/scene.md, generated from the parser's own table.
@@ -100,6 +101,10 @@ void run(const ShearArgs& args) {
     return;
   }
   if (args.scene.empty()) throw ConfigError("SCENE", "a scene file is required (see gouge shear --help)");
+  if (args.print_scene) {  // the resolved scene without running: sweeps name a point's file after it
+    fmt::print("{}", dem::io::to_toml(dem::io::load_scene(args.scene, args.set)));
+    return;
+  }
   if (args.out.empty()) throw ConfigError("--out", "an output file is required");
   const dem::Scene scene = dem::io::load_scene(args.scene, args.set);
   check_writable(args.out);
@@ -127,6 +132,8 @@ void register_shear(CLI::App& app) {
       ->allow_extra_args(false);
   sub->add_flag("--quiet,-q", args->quiet, "no progress output");
   sub->add_flag("--list-keys", args->list_keys, "print every scene key with its range and default (markdown)");
+  sub->add_flag("--print-scene", args->print_scene,
+                "print the resolved scene (defaults filled in, --set applied) as TOML and exit without running");
   sub->callback([args] { run(*args); });
 }
 

@@ -1,19 +1,19 @@
 #!/usr/bin/env bash
 # Install gouge's build and test dependencies from Debian's packages (Debian 12, as root
 # or with sudo). Only what is missing is installed, so a second run takes a second.
-#   scripts/setup.sh            build + test dependencies (what CI needs; with the Python module)
-#   scripts/setup.sh --figures  also Python, Jupyter and Snakemake for figures and sweeps
+#   scripts/setup.sh            build, test, figure and sweep dependencies (what CI needs:
+#                               the figure and notebook tests run in ctest)
+#   scripts/setup.sh --figures  the same (kept as an alias)
 set -euo pipefail
 
 packages=(cmake g++ make pkg-config
           libeigen3-dev libgsl-dev libboost-dev libhdf5-dev hdf5-tools
           catch2 libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
           libbenchmark-dev
-          pybind11-dev python3-dev python3-numpy python3-pytest)   # the Python module and its tests
-if [[ "${1:-}" == "--figures" ]]; then
-  packages+=(python3-h5py python3-matplotlib python3-numpy python3-scipy
-             jupyter-nbconvert python3-nbclient python3-ipykernel snakemake)
-elif [[ $# -gt 0 ]]; then
+          pybind11-dev python3-dev python3-pytest
+          python3-h5py python3-matplotlib python3-numpy python3-scipy python3-yaml
+          jupyter-nbconvert python3-nbclient python3-ipykernel snakemake)
+if [[ $# -gt 0 && "${1:-}" != "--figures" ]]; then
   echo "usage: scripts/setup.sh [--figures]" >&2
   exit 2
 fi

@@ -1,0 +1,66 @@
+"""The paper's figures: what each shows, the claim it supports, and what it needs.
+
+Theory figures (1a, 1d, 6b) need no run and are part of every preset; a simulation figure
+is made by a preset that names the sweeps it draws from (presets/*.yaml, `figures:`).
+"""
+from __future__ import annotations
+
+THEORY = {"fig1a", "fig1d", "fig6b"}
+
+FIGURES = {
+    "fig1a": dict(title="Hysteresis loop of a non-monotonic friction law (Eq. 2)",
+                  claim="A minimum of mu(I) at I* gives hysteresis: a stress ramp up starts flow at "
+                        "mu_start at a finite I (about 2e-3), a ramp down stops it at mu_stop < mu_start."),
+    "fig1b": dict(title="mu(I, Delta) - mu(I0, Delta), N = 10^3.3, Delta varied",
+                  claim="mu(I) is non-monotonic for Delta ~ 1e-4, 1e-3 with I* ~ 1e-3; the minimum "
+                        "disappears for deformable particles (large Delta)."),
+    "fig1c": dict(title="mu(I) - mu(I0) at Delta ~ 1e-4, N varied",
+                  claim="Delta_mu_hyst increases as N decreases; I* does not vary significantly with N."),
+    "fig1d": dict(title="Phenomenological model mu(I) = mu_c g(chi) + c1 I (Eq. 2)",
+                  claim="The model has a minimum whose depth, but not its location, depends strongly on Delta."),
+    "fig2a": dict(title="chi against I for several Delta",
+                  claim="chi depends on both I and Delta."),
+    "fig2b": dict(title="chi against I/Delta^(1/4)",
+                  claim="chi collapses against I/Delta^(1/4) (Eq. 9); with chi_c > 0 the theory (Eq. A.2) "
+                        "follows the data."),
+    "fig4a": dict(title="P(x), distance to the Coulomb cone, at Delta ~ 1e-5",
+                  claim="P(x) ~ x^theta_s, theta_s ~ -1/3, until it flattens below delta_f."),
+    "fig4b": dict(title="P(x) rescaled with (I/Delta^(1/4))^0.8",
+                  claim="The departure from x^theta_s scales as delta_f ~ (I/Delta^(1/4))^beta, "
+                        "beta = 0.8 measured (theory 0.6)."),
+    "fig5a": dict(title="Noise proxy R against I",
+                  claim="R depends on both I and Delta."),
+    "fig5b": dict(title="Noise proxy R against I/Delta^(1/4)",
+                  claim="R collapses against I/Delta^(1/4) with slope gamma = 1.6 (theory 1.2, Eq. 11)."),
+    "fig6a": dict(title="Sliding velocity L_T against I/Delta^(1/4)",
+                  claim="L_T collapses against I/Delta^(1/4) with slope -2/5 (Eq. 10)."),
+    "fig6b": dict(title="mu(I) under external noise V (Eqs. 2, 13)",
+                  claim="Weak noise lowers mu_c but keeps the minimum; strong enough noise "
+                        "(I_dagger > I*) removes the non-monotonicity and the hysteresis."),
+    "figA1a": dict(title="Delta_mu_hyst against N and Delta, mu_p = 0.3",
+                   claim="Hysteresis grows as N decreases and as Delta decreases."),
+    "figA1b": dict(title="Delta_mu_hyst against N and Delta, mu_p = 0",
+                   claim="Hysteresis is essentially absent for frictionless particles."),
+    "figA2a": dict(title="mu(I) of frictionless disks at Delta = 10^-2.8, N varied",
+                   claim="A dip is hardly distinguishable for frictionless particles."),
+    "figA2b": dict(title="mu(I) of frictionless disks at N = 10^2.6, Delta varied",
+                   claim="A dip is hardly distinguishable for frictionless particles."),
+    "figA3a": dict(title="mu_c against mu_p",
+                   claim="For 0.2 < mu_p < 0.8, 0.23 < mu < 0.27."),
+    "figA3b": dict(title="Fits of Eq. A.1 to chi at Delta = 10^-3.8, N varied",
+                   claim="chi is very well fitted by Eq. A.1."),
+    "figA4a": dict(title="Finite-size scaling of chi at Delta = 10^-3.8",
+                   claim="chi of all N collapses onto a master curve once the plateau chi_c(N) is removed."),
+    "figA4b": dict(title="chi_c = chi(I -> 0) against N",
+                   claim="chi_c vanishes as N -> infinity."),
+}
+
+
+def figures_of(preset: dict) -> dict:
+    """{figure: spec} a preset makes: the theory figures plus those it lists."""
+    out = {f: {} for f in sorted(THEORY)}
+    for f, spec in (preset.get("figures") or {}).items():
+        if f not in FIGURES:
+            raise ValueError(f"preset {preset.get('name')}: unknown figure '{f}' (known: {', '.join(FIGURES)})")
+        out[f] = dict(spec or {})
+    return out

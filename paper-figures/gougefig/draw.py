@@ -1,0 +1,645 @@
+"""Draw one figure of the paper from a preset's sweeps: PNG, PDF and a JSON with the plotted
+numbers and a verdict on the paper's claim.
+
+    python3 -m gougefig.draw FIG --preset P.yaml --base OUT/PRESET --out OUT/PRESET/FIG --gouge GOUGE
+
+Run through paper-figures/make (Snakemake provides the inputs). Every number comes from the
+run files, `gouge report` or `gouge theory`; nothing is typed in here but the paper's own
+reference values (quoted with their source) and the plot styling.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+from . import catalogue, runs as rn, sweep as sw, theory as th
+
+SIGMA = 3.0          # a claim is "resolved" at 3 standard errors
+PAPER_I0 = 2e-5      # the paper's smallest I (Fig. 1 caption)
+EFFECT_FLOOR = 0.005  # smallest Delta_mu_hyst worth resolving when the measured one is smaller
+
+
+class Context:
+    def __init__(self, fig, preset_path, base, out, gouge):
+        self.fig, self.base, self.out, self.gouge = fig, base, out, gouge
+        self.preset = sw.load_preset(preset_path)
+        self.spec = catalogue.figures_of(self.preset)[fig]
+        self._runs = {}
+        self.commands = []
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        self.plt = plt
+
+    def runs(self, sweep=None):
+        names = [sweep] if sweep else self.spec.get("sweeps", [])
+        out = []
+        for s in names:
+            if s not in self._runs:
+                self._runs[s] = rn.load_runs(os.path.join(self.base, "sweeps", s, "runs"))
+            out += self._runs[s]
+        if not out:
+            raise SystemExit(f"{self.fig}: no runs in sweeps {names}")
+        return out
+
+    def report_dir(self, sweep=None):
+        s = sweep or (self.spec.get("reports") or [None])[0]
+        return os.path.join(self.base, "sweeps", s, "report") if s else None
+
+    def report(self, sweep=None):
+        d = self.report_dir(sweep)
+        if not d:
+            return None
+        with open(os.path.join(d, "report.json")) as f:
+            return json.load(f)
+
+    def theory(self, sub, **flags):
+        data, cmd = th.run(self.gouge, sub, **flags)
+        self.commands.append(cmd)
+        return data
+
+    def calibration(self):
+        """Closure prefactors for the theory lines: from the sweep the preset names as
+        `calibrate` (its `gouge report`), else the theory's own (all 1). Returns (flags, source)."""
+        s = self.spec.get("calibrate")
+        if not s:
+            return {}, "uncalibrated: prefactors C_R = C_L = C_chi = 1 (gouge theory defaults)"
+        d = self.report_dir(s)
+        pf = th.params_file(d)
+        if pf and th.supports_params(self.gouge):
+            return {"params": pf}, f"calibrated: gouge theory --params {os.path.basename(pf)} from gouge report of sweep '{s}'"
+        p = th.report_prefactors(os.path.join(d, "report.json"))
+        flags = {k: p[k] for k in ("C_R", "C_L", "C_chi") if k in p}
+        return flags, f"calibrated from gouge report of sweep '{s}' (theta_s = -1/3): " + ", ".join(
+            f"{k} = {v:.3g}" for k, v in flags.items())
+
+
+# ---- shared pieces -------------------------------------------------------------------------
+
+def fmt_pm(v, e, digits=2):
+    if v is None or not np.isfinite(v):
+        return "n/a"
+    if e is None or not np.isfinite(e) or e <= 0:
+        return f"{v:.3g}"
+    d = max(0, -int(math.floor(math.log10(e))) + digits - 1)
+    return f"{v:.{d}f} ± {e:.{d}f}"
+
+
+def hysteresis(rows):
+    """Delta_mu_hyst = mu(I0) - mu(I*) of one curve (rows from runs.curve over I, seeds combined),
+    I0 its smallest I, I* the minimum above it. Error: the larger of the propagated point errors
+    (which include the seed spread) and the SI halves protocol; plus the strain and core-hours a
+    3-sigma resolution of an effect of this size would need, from the measured errors."""
+    if len(rows) < 3:
+        return dict(status="too few points", n_points=len(rows))
+    y = np.array([r["y"] for r in rows])
+    i_star = 1 + int(np.nanargmin(y[1:]))
+    r0, rs = rows[0], rows[i_star]
+    d = r0["y"] - rs["y"]
+    err_prop = math.hypot(r0["y_err"], rs["y_err"])
+    d1 = r0["y_half1"] - rs["y_half1"]
+    d2 = r0["y_half2"] - rs["y_half2"]
+    err_halves = abs(d1 - d2) / math.sqrt(2) if np.isfinite(d1) and np.isfinite(d2) else math.nan
+    err = max(err_prop, err_halves) if np.isfinite(err_halves) else err_prop
+    interior = i_star < len(rows) - 1
+    resolved = interior and d > 0 and d >= SIGMA * err
+    effect = max(abs(d), EFFECT_FLOOR)
+    factor = (err / (effect / SIGMA)) ** 2       # error ~ strain^(-1/2)
+    strain_now = r0["strain_measure"] * r0["n_seeds"]
+    core_h = factor * sum(r["core_seconds"] for r in rows) / 3600.0
+    return dict(I0=r0["x"], I_star=rs["x"], delta_mu_hyst=d, error=err, error_propagated=err_prop,
+                error_halves=err_halves, interior_minimum=interior, resolved=bool(resolved),
+                n_seeds=r0["n_seeds"], strain_measured_per_point=strain_now,
+                effect_size_for_requirement=effect,
+                strain_needed_per_point_3sigma=strain_now * factor,
+                core_hours_needed_3sigma=core_h, n_points=len(rows))
+
+
+def hyst_sentence(h, label):
+    if h.get("status"):
+        return f"{label}: {h['status']}"
+    s = f"{label}: Delta_mu_hyst = {fmt_pm(h['delta_mu_hyst'], h['error'])} (I0 = {h['I0']:.2g}, I* = {h['I_star']:.2g}, {h['n_seeds']} seed(s))"
+    if h["resolved"]:
+        s += f": minimum resolved at {h['delta_mu_hyst'] / h['error']:.1f} sigma"
+    elif not h["interior_minimum"]:
+        s += ": no interior minimum (monotonic within the range)"
+    else:
+        s += f": not resolved ({h['delta_mu_hyst'] / h['error']:.1f} sigma)"
+    s += (f"; 3 sigma on an effect of {h['effect_size_for_requirement']:.3g} needs strain "
+          f"{h['strain_needed_per_point_3sigma']:.3g} per point ({h['core_hours_needed_3sigma']:.3g} core-hours for this curve)")
+    return s
+
+
+def mu_curves(ctx, ax, runs, by, label_fmt):
+    """mu(I) - mu(I0) per group of `by` (seeds combined); returns ({label: rows}, {label: hyst})."""
+    data, hy = {}, {}
+    cmap = ctx.plt.get_cmap("viridis")
+    groups = rn.group_by(runs, by)
+    for i, (key, rs) in enumerate(groups.items()):
+        rows = rn.curve(rs, "mu", "I")
+        if not rows:
+            continue
+        lab = label_fmt(key[0])
+        y0 = rows[0]["y"]
+        x = [r["x"] for r in rows]
+        ax.errorbar(x, [r["y"] - y0 for r in rows], yerr=[r["y_err"] for r in rows], xerr=[r["x_err"] for r in rows],
+                    marker="o", ms=4, capsize=2, lw=1, color=cmap(i / max(1, len(groups) - 1)), label=lab)
+        data[lab] = rows
+        hy[lab] = hysteresis(rows)
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$I$")
+    ax.set_ylabel(r"$\mu(I) - \mu(I_0)$")
+    ax.legend(fontsize=7)
+    return data, hy
+
+
+def comparison(rep, symbol, family=None):
+    for c in rep.get("comparisons", []) if rep else []:
+        if c["symbol"] == symbol and (family is None or c["family"] == family) and c.get("value") is not None:
+            return c
+    return None
+
+
+def comp_sentence(c, name, paper_note=""):
+    if not c:
+        return f"{name}: not measured by gouge report on this sweep"
+    s = f"{name} = {fmt_pm(c['value'], c['error'])}"
+    if c.get("ci95"):
+        s += f" (95% [{c['ci95']['lo']:.3g}, {c['ci95']['hi']:.3g}])"
+    if c.get("theory_theta_default") is not None:
+        s += f"; theory {c['theory_theta_default']:.3g}"
+        if c.get("z_theory_default") is not None:
+            s += f" ({c['z_theory_default']:+.1f} sigma)"
+    if c.get("paper") is not None:
+        s += f"; paper {c['paper']:.3g}"
+        if c.get("z_paper") is not None:
+            s += f" ({c['z_paper']:+.1f} sigma)"
+    return s + paper_note
+
+
+def scatter_vs(ctx, ax, runs, y, x, by="contact.delta", label=r"$\Delta$ = {:.0e}"):
+    data = {}
+    groups = rn.group_by(runs, by)
+    cmap = ctx.plt.get_cmap("plasma")
+    for i, (key, rs) in enumerate(groups.items()):
+        rows = [r for r in rn.curve(rs, y, x) if np.isfinite(r["y"]) and r["y"] > 0]
+        if not rows:
+            continue
+        lab = label.format(key[0])
+        ax.errorbar([r["x"] for r in rows], [r["y"] for r in rows], yerr=[r["y_err"] for r in rows],
+                    xerr=[r["x_err"] for r in rows], marker="o", ms=4, capsize=2, lw=0.8, ls="none",
+                    color=cmap(i / max(1, len(groups))), label=lab)
+        data[lab] = rows
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    return data
+
+
+def s_range(data):
+    xs = [r["x"] for rows in data.values() for r in rows if r["x"] > 0]
+    return (min(xs), max(xs)) if xs else (1e-3, 1e-1)
+
+
+def spread_at_fixed_I(data):
+    """How far curves of different Delta sit apart at the same imposed I, in standard errors
+    (the largest pairwise |y1 - y2| / sqrt(e1^2 + e2^2) among points of equal I_set)."""
+    best = 0.0
+    by_i = {}
+    for lab, rows in data.items():
+        for r in rows:
+            by_i.setdefault(r["key"][3], []).append(r)
+    for rs in by_i.values():
+        for a in rs:
+            for b in rs:
+                e = math.hypot(a["y_err"], b["y_err"])
+                if e > 0:
+                    best = max(best, abs(a["y"] - b["y"]) / e)
+    return best
+
+
+# ---- theory figures ------------------------------------------------------------------------
+
+def fig1a(ctx, ax):
+    cal, src = ctx.calibration()
+    delta = float(ctx.spec.get("Delta", 1e-4))
+    tr = ctx.theory("loop", Delta=delta, **cal)
+    sm = ctx.theory("loop", Delta=delta, summary=True, **cal)
+    flow = ctx.theory("mu", Delta=delta, summary=True, **cal)
+    Igrid = np.logspace(-6, -1, 200)
+    mu = ctx.theory("mu", I=list(Igrid), Delta=delta, **cal)
+    up = np.arange(len(tr["t"])) <= int(np.argmax(tr["mu_app"]))
+    ax.plot(mu["I"], mu["mu"], "k-", lw=1.2, label=r"steady $\mu(I)$, Eq. 2")
+    ax.plot(tr["I"][up], tr["mu_app"][up], "C3-", lw=1, alpha=0.8, label="ramp up")
+    ax.plot(tr["I"][~up], tr["mu_app"][~up], "C0-", lw=1, alpha=0.8, label="ramp down")
+    ax.axhline(sm["mu_start"][0], color="C3", ls=":", lw=0.8)
+    ax.axhline(sm["mu_stop"][0], color="C0", ls=":", lw=0.8)
+    ax.set_xscale("symlog", linthresh=1e-4)
+    ax.set_xlim(0, 0.1)
+    ax.set_ylim(sm["mu_stop"][0] - 0.01, sm["mu_start"][0] + 0.02)
+    ax.set_xlabel(r"$I$")
+    ax.set_ylabel(r"$\mu$")
+    ax.legend(fontsize=7)
+    s = {k: float(v[0]) for k, v in sm.items()}
+    width = s["mu_start"] - s["mu_stop"]
+    i_start = float(flow["I_start"][0])   # where the ramp up lands: mu(I) = mu_start on the rising branch
+    verdict = (f"Loop at Delta = {delta:g}: mu_start = {s['mu_start']:.4f}, mu_stop = {s['mu_stop']:.4f}, "
+               f"hysteresis width {width:.4f} > 0 (stationary prediction {s['predicted_mu_start'] - s['predicted_mu_stop']:.4f}); "
+               f"flow starts by jumping to I = {i_start:.2g} (paper: about 2e-3). Claim reproduced by the model: "
+               f"{'yes' if width > 0 and s['started'] and s['stopped'] else 'no'}.")
+    return dict(data=dict(loop={k: tr[k].tolist() for k in ("t", "mu_app", "I")}, steady=dict(I=mu["I"].tolist(), mu=mu["mu"].tolist()),
+                          summary=s), verdict=verdict, theory_source=src,
+                verdict_numbers=dict(width=width, mu_start=s["mu_start"], mu_stop=s["mu_stop"], I_start=i_start))
+
+
+def fig1d(ctx, ax):
+    cal, src = ctx.calibration()
+    deltas = ctx.spec.get("Deltas", [1e-2, 1e-3, 1e-4, 1e-5])
+    I = np.logspace(math.log10(PAPER_I0), -1, 120)
+    chi_flags = dict(chi="closure")
+    cs = ctx.spec.get("calibrate")
+    if cs:
+        rep = ctx.report(cs)
+        forms = [f for f in rep.get("chi_form", []) if f.get("status") == "ok"]
+        if forms:
+            f = max(forms, key=lambda f: f["N"])
+            chi_flags = dict(chi="fit", a1=0.0, a2=f["a"][1], a3=f["a"][2], a4=f["a"][3])
+            src += f"; chi from Eq. A.1 fitted at N = {f['N']:g} with a1 = 0 (the paper's large-N form)"
+    rows, curves = [], {}
+    cmap = ctx.plt.get_cmap("viridis")
+    for i, d in enumerate(deltas):
+        mu = ctx.theory("mu", I=list(I), Delta=d, **chi_flags, **cal)
+        sm = ctx.theory("mu", Delta=d, summary=True, **chi_flags, **cal)
+        ax.plot(mu["I"], mu["mu"] - mu["mu"][0], color=cmap(i / max(1, len(deltas) - 1)), label=rf"$\Delta$ = {d:.0e}")
+        curves[f"{d:g}"] = dict(I=mu["I"].tolist(), mu=mu["mu"].tolist())
+        rows.append(dict(Delta=d, I_star=float(sm["I_star"][0]), Delta_mu_hyst=float(sm["Delta_mu_hyst"][0]),
+                         has_minimum=bool(sm["has_minimum"][0])))
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$I$")
+    ax.set_ylabel(r"$\mu(I) - \mu(I_0)$")
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.legend(fontsize=7)
+    dm = [r["Delta_mu_hyst"] for r in rows]
+    ist = [r["I_star"] for r in rows]
+    depth_ratio = max(dm) / min(dm) if min(dm) > 0 else math.inf
+    loc_ratio = max(ist) / min(ist)
+    verdict = (f"Minimum at every Delta: {all(r['has_minimum'] for r in rows)}; Delta_mu_hyst from {min(dm):.3g} to {max(dm):.3g} "
+               f"(factor {depth_ratio:.2g}) over Delta = {max(deltas):g}..{min(deltas):g}, I* from {min(ist):.2g} to {max(ist):.2g} "
+               f"(factor {loc_ratio:.2g}): depth {'depends more strongly than location' if depth_ratio > loc_ratio else 'does not depend more strongly than location'} "
+               f"on Delta.")
+    return dict(data=dict(curves=curves, summary=rows), verdict=verdict, theory_source=src,
+                verdict_numbers=dict(depth_ratio=depth_ratio, location_ratio=loc_ratio))
+
+
+def fig6b(ctx, ax):
+    cal, src = ctx.calibration()
+    delta = float(ctx.spec.get("Delta", 1e-4))
+    Vs = ctx.spec.get("V", [0.0, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4])
+    I = np.logspace(-7, -1, 150)
+    rows, curves = [], {}
+    cmap = ctx.plt.get_cmap("magma")
+    for i, v in enumerate(Vs):
+        mu = ctx.theory("mu", I=list(I), Delta=delta, chi="noise", V=v, **cal)
+        sm = ctx.theory("mu", Delta=delta, chi="noise", V=v, summary=True, **cal)
+        ax.plot(mu["I"], mu["mu"], color=cmap(0.1 + 0.8 * i / max(1, len(Vs) - 1)), label=rf"$\mathcal{{V}}$ = {v:.0e}")
+        curves[f"{v:g}"] = dict(I=mu["I"].tolist(), mu=mu["mu"].tolist())
+        rows.append(dict(V=v, has_minimum=bool(sm["has_minimum"][0]), I_star=float(sm["I_star"][0]),
+                         Delta_mu_hyst=float(sm["Delta_mu_hyst"][0]), mu_static=float(sm["mu_static"][0])))
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$I$")
+    ax.set_ylabel(r"$\mu$")
+    ax.legend(fontsize=7)
+    with_min = [r["V"] for r in rows if r["has_minimum"]]
+    without = [r["V"] for r in rows if not r["has_minimum"]]
+    mus = [r["mu_static"] for r in rows]
+    verdict = (f"Delta = {delta:g}: minimum kept for V in {with_min}, gone for V in {without}; mu(I -> 0) "
+               f"falls from {mus[0]:.4f} to {min(mus):.4f} as V grows. Claim (weak noise keeps the minimum "
+               f"with a lower mu_c, strong noise removes it): "
+               f"{'reproduced' if with_min and without and min(without) > max(with_min) else 'not reproduced on this V grid'}.")
+    return dict(data=dict(curves=curves, summary=rows), verdict=verdict, theory_source=src,
+                verdict_numbers=dict(V_with_minimum=with_min, V_without_minimum=without))
+
+
+# ---- simulation figures --------------------------------------------------------------------
+
+def _mu_fig(ctx, ax, by, label):
+    runs = ctx.runs()
+    data, hy = mu_curves(ctx, ax, runs, by, label)
+    verdict = "; ".join(hyst_sentence(h, lab) for lab, h in hy.items())
+    return dict(data=data, hysteresis=hy, verdict=verdict,
+                verdict_numbers={lab: dict(delta_mu_hyst=h.get("delta_mu_hyst"), error=h.get("error"),
+                                           resolved=h.get("resolved")) for lab, h in hy.items()})
+
+
+def fig1b(ctx, ax):
+    return _mu_fig(ctx, ax, "contact.delta", lambda d: rf"$\Delta$ = {d:.0e}")
+
+
+def fig1c(ctx, ax):
+    return _mu_fig(ctx, ax, "particles.n", lambda n: rf"$N$ = {n}")
+
+
+figA2a = fig1c
+figA2b = fig1b
+
+
+def fig2a(ctx, ax):
+    data = scatter_vs(ctx, ax, ctx.runs(), "chi", "I")
+    ax.set_xlabel(r"$I$")
+    ax.set_ylabel(r"$\chi$")
+    ax.legend(fontsize=7)
+    z = spread_at_fixed_I(data)
+    return dict(data=data, verdict=f"largest separation between Delta at equal imposed I: {z:.1f} sigma: chi "
+                f"{'depends' if z >= SIGMA else 'is not shown to depend'} on Delta at fixed I (3 sigma).",
+                verdict_numbers=dict(max_separation_sigma=z))
+
+
+def _collapse_verdict(rep, lam_symbol, exp_symbol, name, exp_name):
+    lam = comparison(rep, lam_symbol)
+    ex = comparison(rep, exp_symbol)
+    parts = [comp_sentence(lam, f"collapse exponent lambda of {name} (I/Delta^lambda; paper 1/4)"),
+             comp_sentence(ex, exp_name)]
+    ok = lam is not None and abs(lam["value"] - 0.25) <= SIGMA * max(lam["error"], 1e-12)
+    parts.append(f"collapse with lambda = 1/4 {'consistent' if ok else 'not confirmed'} at 3 sigma")
+    return "; ".join(parts), dict(lambda_=lam and lam["value"], lambda_error=lam and lam["error"],
+                                  exponent=ex and ex["value"], exponent_error=ex and ex["error"])
+
+
+def fig2b(ctx, ax):
+    data = scatter_vs(ctx, ax, ctx.runs(), "chi", "s")
+    lo, hi = s_range(data)
+    s = np.logspace(math.log10(lo) - 0.3, math.log10(hi) + 0.3, 80)
+    cal, src = ctx.calibration()
+    rep = ctx.report()
+    cl = ctx.theory("closure", I=list(s), Delta=1.0, **cal)   # I/Delta^(1/4) = s at Delta = 1
+    ax.plot(cl["I"], cl["chi"], "k:", lw=1.2, label="Eq. 8 (Eq. 9)")
+    theory = dict(eq8=dict(s=cl["I"].tolist(), chi=cl["chi"].tolist()))
+    forms = [f for f in (rep or {}).get("chi_form", []) if f.get("status") == "ok"]
+    pre = th.report_prefactors(os.path.join(ctx.report_dir(), "report.json")) if rep else {}
+    if forms and "CQ_A2" in pre:
+        chi_c = forms[0]["chi_c"]
+        fs = ctx.theory("finite-size", I=list(s), Delta=1.0, chi_c=chi_c, C=pre["CQ_A2"])
+        ax.plot(fs["I"], fs["chi"], "k-.", lw=1.2, label=rf"Eq. A.2, $\chi_c$ = {chi_c:.3f}")
+        theory["eqA2"] = dict(s=fs["I"].tolist(), chi=fs["chi"].tolist(), chi_c=chi_c, C=pre["CQ_A2"])
+        src += f"; Eq. A.2 with chi_c = {chi_c:.3g} (Eq. A.1 fit) and C Q = {pre['CQ_A2']:.3g} from gouge report"
+    ax.set_xlabel(r"$I/\Delta^{1/4}$")
+    ax.set_ylabel(r"$\chi$")
+    ax.legend(fontsize=7)
+    v, nums = _collapse_verdict(rep, "lambda_chi", "alpha_chi_form", "chi", "alpha from the Eq. A.1 fit (theory 2/5)")
+    return dict(data=data, theory=theory, theory_source=src, verdict=v, verdict_numbers=nums)
+
+
+def fig5a(ctx, ax):
+    data = scatter_vs(ctx, ax, ctx.runs(), "R", "I")
+    ax.set_xlabel(r"$I$")
+    ax.set_ylabel(r"$\frac{1}{2} m \langle u_N^2 \rangle / \frac{1}{2} k \Delta^2 D^2$")
+    ax.legend(fontsize=7)
+    z = spread_at_fixed_I(data)
+    return dict(data=data, verdict=f"largest separation between Delta at equal imposed I: {z:.1f} sigma: R "
+                f"{'depends' if z >= SIGMA else 'is not shown to depend'} on Delta at fixed I.",
+                verdict_numbers=dict(max_separation_sigma=z))
+
+
+def _slope_line(ax, data, slope, ls, label):
+    lo, hi = s_range(data)
+    ys = [r["y"] for rows in data.values() for r in rows]
+    xs = [r["x"] for rows in data.values() for r in rows]
+    if not ys:
+        return
+    x0, y0 = math.exp(np.mean(np.log(xs))), math.exp(np.mean(np.log(ys)))
+    s = np.array([lo, hi])
+    ax.plot(s, y0 * (s / x0) ** slope, "k" + ls, lw=1, label=label)
+
+
+def fig5b(ctx, ax):
+    data = scatter_vs(ctx, ax, ctx.runs(), "R", "s")
+    _slope_line(ax, data, 1.6, ":", "slope 1.6 (paper)")
+    ax.set_xlabel(r"$I/\Delta^{1/4}$")
+    ax.set_ylabel(r"$\mathcal{R}$ proxy")
+    ax.legend(fontsize=7)
+    v, nums = _collapse_verdict(ctx.report(), "lambda_R", "gamma_R", "R", "gamma")
+    return dict(data=data, verdict=v, verdict_numbers=nums)
+
+
+def fig6a(ctx, ax):
+    data = scatter_vs(ctx, ax, ctx.runs(), "L_T_rms", "s")
+    _slope_line(ax, data, -0.4, ":", r"$(I/\Delta^{1/4})^{-2/5}$")
+    ax.set_xlabel(r"$I/\Delta^{1/4}$")
+    ax.set_ylabel(r"$\mathcal{L}_T$")
+    ax.legend(fontsize=7)
+    v, nums = _collapse_verdict(ctx.report(), "lambda_LT", "minus_alpha_LT", "L_T", "slope -alpha")
+    return dict(data=data, verdict=v, verdict_numbers=nums)
+
+
+def _pdf_runs(ctx):
+    runs = [r for r in ctx.runs() if r.mu_p > 0]
+    dmin = min(r.delta_set for r in runs)
+    sel = [r for r in runs if r.delta_set == dmin]
+    out = []
+    for r in sorted(sel, key=lambda r: r.I_set):
+        _, _, pdf, _ = rn.read_run(r.path, series=True)
+        if "density" in pdf:
+            out.append((r, pdf))
+    return dmin, out
+
+
+def _pdf_fig(ctx, ax, rescale):
+    dmin, rp = _pdf_runs(ctx)
+    cmap = ctx.plt.get_cmap("viridis")
+    data = {}
+    for i, (r, pdf) in enumerate(rp):
+        e = pdf["edges"]
+        x = np.sqrt(e[1:] * e[:-1])
+        p = pdf["density"]
+        good = p > 0
+        s = r.value("I").mean / r.Delta ** 0.25
+        f = s ** 0.8 if rescale else 1.0
+        lab = rf"$I$ = {r.value('I').mean:.1e}"
+        ax.plot(x[good] / f, p[good] * f, "-o", ms=2, lw=0.8, color=cmap(i / max(1, len(rp) - 1)), label=lab)
+        data[os.path.basename(r.path)] = dict(I=r.value("I").mean, s=s, x=x[good].tolist(), P=p[good].tolist(),
+                                              Delta=r.Delta, seed=r.seed)
+    xx = np.array([1e-4, 1e-1])
+    ax.plot(xx, 0.3 * xx ** (-1 / 3), "k--", lw=1, label="slope -1/3")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$x/(I/\Delta^{1/4})^{0.8}$" if rescale else r"$x = (f_N - |f_T|/\mu_p)/(pD)$")
+    ax.set_ylabel(r"$P(x)\,(I/\Delta^{1/4})^{0.8}$" if rescale else r"$P(x)$")
+    ax.legend(fontsize=6)
+    return dmin, data
+
+
+def fig4a(ctx, ax):
+    dmin, data = _pdf_fig(ctx, ax, False)
+    c = comparison(ctx.report(), "theta_s")
+    return dict(data=data, Delta=dmin, verdict=comp_sentence(c, "theta_s of P(x) ~ x^theta_s"),
+                verdict_numbers=dict(theta_s=c and c["value"], error=c and c["error"]))
+
+
+def fig4b(ctx, ax):
+    dmin, data = _pdf_fig(ctx, ax, True)
+    rep = ctx.report()
+    v = "; ".join([comp_sentence(comparison(rep, "beta_collapse"), "beta from the collapse of P(x)"),
+                   comp_sentence(comparison(rep, "beta_departure"), "beta from the departure point delta_f")])
+    c = comparison(rep, "beta_collapse") or comparison(rep, "beta_departure")
+    return dict(data=data, Delta=dmin, verdict=v, verdict_numbers=dict(beta=c and c["value"], error=c and c["error"]))
+
+
+def _hyst_table(ctx, ax, mu_p_filter):
+    runs = [r for r in ctx.runs() if mu_p_filter(r.mu_p)]
+    rows = []
+    for (n, d), rs in rn.group_by(runs, "particles.n", "contact.delta").items():
+        h = hysteresis(rn.curve(rs, "mu", "I"))
+        if h.get("status"):
+            continue
+        rows.append(dict(N=n, Delta=d, **h))
+    cmap = ctx.plt.get_cmap("viridis")
+    deltas = sorted({r["Delta"] for r in rows})
+    for i, d in enumerate(deltas):
+        rr = sorted([r for r in rows if r["Delta"] == d], key=lambda r: r["N"])
+        ax.errorbar([r["N"] for r in rr], [r["delta_mu_hyst"] for r in rr], yerr=[r["error"] for r in rr],
+                    marker="o", capsize=2, color=cmap(i / max(1, len(deltas) - 1)), label=rf"$\Delta$ = {d:.0e}")
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$N$")
+    ax.set_ylabel(r"$\Delta\mu_{hyst}$")
+    ax.legend(fontsize=7)
+    return rows
+
+
+def figA1a(ctx, ax):
+    rows = _hyst_table(ctx, ax, lambda m: m > 0)
+    v = "; ".join(hyst_sentence(r, f"N = {r['N']}, Delta = {r['Delta']:g}") for r in rows)
+    return dict(data=rows, verdict=v or "no curve with 3 points", verdict_numbers=[
+        dict(N=r["N"], Delta=r["Delta"], delta_mu_hyst=r["delta_mu_hyst"], error=r["error"], resolved=r["resolved"]) for r in rows])
+
+
+def figA1b(ctx, ax):
+    rows = _hyst_table(ctx, ax, lambda m: m == 0)
+    n_res = sum(r["resolved"] for r in rows)
+    v = (f"{n_res} of {len(rows)} frictionless curves have a minimum resolved at 3 sigma; "
+         + "; ".join(hyst_sentence(r, f"N = {r['N']}, Delta = {r['Delta']:g}") for r in rows))
+    return dict(data=rows, verdict=v, verdict_numbers=dict(resolved=n_res, curves=len(rows)))
+
+
+def figA3a(ctx, ax):
+    runs = ctx.runs()
+    rows = []
+    for (mp,), rs in rn.group_by(runs, "contact.mu_p").items():
+        imin = min(r.I_set for r in rs)
+        p = rn.combine_seeds([r for r in rs if r.I_set == imin], "mu")
+        rows.append(dict(mu_p=mp, mu=p.mean, error=p.error, I=imin, n_seeds=p.n_seeds))
+    ax.errorbar([r["mu_p"] for r in rows], [r["mu"] for r in rows], yerr=[r["error"] for r in rows], marker="o", capsize=2)
+    ax.set_xlabel(r"$\mu_p$")
+    ax.set_ylabel(r"$\mu_c \approx \mu(I_{min})$")
+    inside = [r for r in rows if 0.2 <= r["mu_p"] <= 0.8]
+    ok = all(0.23 - SIGMA * r["error"] <= r["mu"] <= 0.27 + SIGMA * r["error"] for r in inside)
+    v = ("mu at the smallest I: " + ", ".join(f"mu_p = {r['mu_p']:g}: {fmt_pm(r['mu'], r['error'])}" for r in rows)
+         + f"; paper's 0.23 < mu < 0.27 for 0.2 <= mu_p <= 0.8 {'holds' if ok and inside else 'does not hold'} within 3 sigma.")
+    return dict(data=rows, verdict=v, verdict_numbers=dict(holds=bool(ok and inside)))
+
+
+def figA3b(ctx, ax):
+    runs = ctx.runs()
+    data = scatter_vs(ctx, ax, runs, "chi", "s", by="particles.n", label=r"$N$ = {}")
+    rep = ctx.report()
+    forms = [f for f in (rep or {}).get("chi_form", []) if f.get("status") == "ok"]
+    lo, hi = s_range(data)
+    s = np.logspace(math.log10(lo), math.log10(hi), 60)
+    fits = []
+    for f in forms:
+        a1, a2, a3, a4 = f["a"]
+        chi = np.sqrt(np.maximum(a1 + a2 * s ** (2 * a3), 0)) / (1 + a4 * s ** a3)   # Eq. A.1, drawn from gouge report's fit
+        ax.plot(s, chi, "-", lw=0.8, color="0.3")
+        fits.append(dict(N=f["N"], a=f["a"], a_error=f["a_error"], chi2_per_dof=f["chi2_per_dof"]))
+    ax.set_xlabel(r"$I/\Delta^{1/4}$")
+    ax.set_ylabel(r"$\chi$")
+    ax.legend(fontsize=7)
+    v = "; ".join(f"N = {f['N']:g}: chi2/dof = {f['chi2_per_dof']:.2g} ({'good' if f['chi2_per_dof'] < 2 else 'poor'} fit)" for f in fits)
+    return dict(data=data, fits=fits, verdict=v or "no Eq. A.1 fit converged",
+                verdict_numbers=[dict(N=f["N"], chi2_per_dof=f["chi2_per_dof"]) for f in fits])
+
+
+def _chi_c(rep):
+    return {f["N"]: f for f in (rep or {}).get("chi_form", []) if f.get("status") == "ok"}
+
+
+def figA4a(ctx, ax):
+    runs = ctx.runs()
+    cc = _chi_c(ctx.report())
+    data = {}
+    cmap = ctx.plt.get_cmap("viridis")
+    groups = rn.group_by(runs, "particles.n")
+    spread = []
+    for i, ((n,), rs) in enumerate(groups.items()):
+        if float(n) not in cc:
+            continue
+        c = cc[float(n)]["chi_c"]
+        rows = rn.curve(rs, "chi", "s")
+        y = [r["y"] - c for r in rows]
+        ax.errorbar([r["x"] for r in rows], y, yerr=[r["y_err"] for r in rows], marker="o", ms=4, ls="none", capsize=2,
+                    color=cmap(i / max(1, len(groups) - 1)), label=rf"$N$ = {n}")
+        data[f"N={n}"] = dict(rows=rows, chi_c=c)
+    ax.set_xscale("log")
+    ax.set_yscale("symlog", linthresh=1e-3)
+    ax.set_xlabel(r"$I/\Delta^{1/4}$")
+    ax.set_ylabel(r"$\chi - \chi_c(N)$")
+    ax.legend(fontsize=7)
+    rep = ctx.report()
+    v = comp_sentence(comparison(rep, "alpha_chi_form"), "alpha of the master curve (Eq. A.1 fit)")
+    return dict(data=data, verdict=v + f"; {len(data)} sizes with a converged Eq. A.1 fit",
+                verdict_numbers=dict(sizes=len(data)))
+
+
+def figA4b(ctx, ax):
+    cc = _chi_c(ctx.report())
+    rows = [dict(N=n, chi_c=f["chi_c"], lo=f["chi_c_ci95"]["lo"], hi=f["chi_c_ci95"]["hi"]) for n, f in sorted(cc.items())]
+    if rows:
+        ax.errorbar([r["N"] for r in rows], [r["chi_c"] for r in rows],
+                    yerr=[[r["chi_c"] - r["lo"] for r in rows], [r["hi"] - r["chi_c"] for r in rows]], marker="o", capsize=2)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$N$")
+    ax.set_ylabel(r"$\chi_c$")
+    c = comparison(ctx.report(), "chi_c_decay")
+    dec = len(rows) >= 2 and rows[-1]["hi"] < rows[0]["lo"]
+    v = (", ".join(f"N = {r['N']:g}: chi_c = {r['chi_c']:.3g} (95% [{r['lo']:.3g}, {r['hi']:.3g}])" for r in rows)
+         + f"; decrease from smallest to largest N {'resolved (95% intervals apart)' if dec else 'not resolved'}; "
+         + comp_sentence(c, "decay exponent of chi_c(N)"))
+    return dict(data=rows, verdict=v, verdict_numbers=dict(decrease_resolved=bool(dec)))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("fig", choices=sorted(catalogue.FIGURES))
+    ap.add_argument("--preset", required=True)
+    ap.add_argument("--base", required=True, help="OUT/PRESET folder of the sweeps")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--gouge", required=True)
+    a = ap.parse_args(argv)
+    ctx = Context(a.fig, a.preset, a.base, a.out, a.gouge)
+    fig, ax = ctx.plt.subplots(figsize=(4.2, 3.2), dpi=150)
+    res = globals()[a.fig](ctx, ax)
+    meta = catalogue.FIGURES[a.fig]
+    ax.set_title(f"{a.fig}: {meta['title']}", fontsize=7)
+    fig.tight_layout()
+    os.makedirs(a.out, exist_ok=True)
+    out = dict(figure=a.fig, preset=ctx.preset["name"], title=meta["title"], claim=meta["claim"],
+               verdict=res.pop("verdict"), **res, theory_commands=ctx.commands)
+    stem = os.path.join(a.out, a.fig)
+    for ext in ("png", "pdf"):
+        tmp = f"{stem}.tmp-{os.getpid()}.{ext}"
+        fig.savefig(tmp)
+        os.replace(tmp, f"{stem}.{ext}")
+    tmp = f"{stem}.json.tmp-{os.getpid()}"
+    with open(tmp, "w") as f:
+        json.dump(out, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o), allow_nan=True)
+    os.replace(tmp, f"{stem}.json")
+    print(f"{a.fig}: {out['verdict']}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""ctest checks of paper-figures/ (registered in paper-figures/CMakeLists.txt).
+
+    test_figures.py MODE GOUGE OUTDIR      MODE: theory | tiny | slurm-dry-run | slurm
+
+Each mode runs paper-figures/make and checks the figures' JSON holds the expected data, not
+only that files exist. Exit 77 (ctest SKIP) when h5py, matplotlib, yaml or snakemake is missing.
+"""
+import json
+import math
+import os
+import shutil
+import stat
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+MAKE = os.path.join(os.path.dirname(HERE), "make")
+SKIP = 77
+
+
+def need():
+    missing = []
+    for m in ("h5py", "matplotlib", "numpy", "yaml"):
+        try:
+            __import__(m)
+        except ImportError:
+            missing.append("python3-" + m)
+    if not shutil.which("snakemake"):
+        missing.append("snakemake")
+    if missing:
+        print("SKIP: missing " + ", ".join(missing) + " (scripts/setup.sh installs them)")
+        sys.exit(SKIP)
+
+
+def make(gouge, out, *args, env=None, capture=False):
+    cmd = [MAKE, *args, "--gouge", gouge, "--out", out]
+    print("+", " ".join(cmd), flush=True)
+    r = subprocess.run(cmd, env=env, capture_output=capture, text=True)
+    if r.returncode != 0:
+        if capture:
+            print(r.stdout, r.stderr)
+        raise SystemExit(f"FAIL: make exited {r.returncode}")
+    return r
+
+
+def load(out, preset, fig):
+    d = os.path.join(out, preset, fig)
+    for ext in ("png", "pdf"):
+        p = os.path.join(d, f"{fig}.{ext}")
+        check(os.path.getsize(p) > 1000, f"{p} is a real image")
+    with open(os.path.join(d, f"{fig}.json")) as f:
+        j = json.load(f)
+    check(j["figure"] == fig and j["preset"] == preset, f"{fig}: JSON names its figure and preset")
+    check(isinstance(j["verdict"], str) and len(j["verdict"]) > 20, f"{fig}: a verdict in words")
+    return j
+
+
+def check(cond, what):
+    if not cond:
+        raise SystemExit(f"FAIL: {what}")
+    print(f"ok: {what}")
+
+
+def theory(gouge, out):
+    make(gouge, out, "fig1a", "fig1d", "fig6b", "--preset", "tiny", "--cores", "1")
+    j = load(out, "tiny", "fig1a")
+    n = j["verdict_numbers"]
+    # Eq. 2 with the paper's mu_c = 0.2, c1 = 1.4, b = 0.3 at Delta = 1e-4: the ramp up starts
+    # at mu_c (the static friction, chi -> 0) and the loop closes lower, at mu(I*).
+    check(abs(n["mu_start"] - 0.2) < 1e-6, "fig1a: mu_start = mu_c = 0.2")
+    check(0 < n["width"] < 0.05, "fig1a: a positive hysteresis width below 0.05")
+    check(abs(n["mu_stop"] - j["data"]["summary"]["predicted_mu_stop"]) < 1e-3,
+          "fig1a: the loop's mu_stop within 1e-3 of the stationary mu(I*) (finite ramp rate)")
+    check(len(j["data"]["loop"]["I"]) > 100, "fig1a: the loop trace is in the JSON")
+    j = load(out, "tiny", "fig1d")
+    rows = j["data"]["summary"]
+    check([r["Delta"] for r in rows] == [1e-2, 1e-3, 1e-4, 1e-5], "fig1d: four Delta")
+    dm = [r["Delta_mu_hyst"] for r in rows]
+    check(all(a < b for a, b in zip(dm, dm[1:])), "fig1d: the minimum deepens as Delta decreases")
+    check(all(1e-4 < r["I_star"] < 1e-1 for r in rows), "fig1d: I* inside the plotted range")
+    j = load(out, "tiny", "fig6b")
+    n = j["verdict_numbers"]
+    check(0.0 in n["V_with_minimum"] and len(n["V_without_minimum"]) > 0,
+          "fig6b: the minimum exists without noise and disappears for strong noise")
+    check(min(n["V_without_minimum"]) > max(n["V_with_minimum"]), "fig6b: one threshold in V")
+
+
+def tiny(gouge, out):
+    make(gouge, out, "fig2b", "--preset", "tiny", "--cores", "2")
+    j = load(out, "tiny", "fig2b")
+    groups = j["data"]
+    check(sorted(groups) == ["$\\Delta$ = 1e-02", "$\\Delta$ = 1e-03"], "fig2b: one curve per Delta of the sweep")
+    for lab, rows in groups.items():
+        check(len(rows) == 3, f"fig2b: {lab}: three points (one per I)")
+        for r in rows:
+            check(0 < r["y"] < 1 and r["y_err"] > 0, f"fig2b: {lab}: chi = {r['y']:.3f} in (0, 1) with an error")
+            delta = float(r["key"][1])
+            check(r["x"] > 0 and math.isfinite(r["x"]), "fig2b: s = I/Delta^(1/4) positive")
+    check("eq8" in j["theory"] and len(j["theory"]["eq8"]["chi"]) > 10, "fig2b: the Eq. 8 line")
+    check("eqA2" in j["theory"], "fig2b: the Eq. A.2 line (chi_c from the sweep's report)")
+    check(j["theory_source"].startswith("calibrated"), "fig2b: theory prefactors calibrated from the sweep")
+    # Shared points are never recomputed: a second make runs nothing.
+    r = make(gouge, out, "fig2b", "--preset", "tiny", "--cores", "2", "--dry-run", capture=True)
+    check("Nothing to be done" in r.stdout + r.stderr, "second make: nothing to be done")
+
+
+def slurm_dry_run(gouge, out):
+    r = make(gouge, out, "fig2b", "--preset", "tiny", "--slurm", "--dry-run", capture=True)
+    text = r.stdout + r.stderr
+    check("preset tiny: 6 distinct points" in text, "dry run: cost table counts the 6 points")
+    check(text.count("rule shear:") == 6, "dry run: six shear jobs")
+    check(text.count("--set run.threads=1") == 6, "dry run: each point runs on one thread")
+    check("runtime=" in text and "mem_mb=" in text, "dry run: runtime and memory estimates per job")
+
+
+def slurm(gouge, out):
+    """Submit one point through the profile with a stand-in sbatch that records its arguments
+    and runs the job script (there is no Slurm here)."""
+    bindir = os.path.join(out, "fake-bin")
+    os.makedirs(bindir, exist_ok=True)
+    sb = os.path.join(bindir, "sbatch")
+    with open(sb, "w") as f:
+        f.write("#!/bin/sh\necho \"$@\" >> \"$FAKE_SBATCH_LOG\"\nfor a; do script=$a; done\n"
+                "sh \"$script\" > /dev/null 2>&1\necho 4242\n")
+    os.chmod(sb, os.stat(sb).st_mode | stat.S_IEXEC)
+    log = os.path.join(out, "sbatch.log")
+    env = dict(os.environ, PATH=bindir + os.pathsep + os.environ["PATH"], FAKE_SBATCH_LOG=log)
+    make(gouge, out, "fig2a", "--preset", os.path.join(HERE, "one-point.yaml"), "--slurm",
+         "--snakemake-args=--latency-wait=5", env=env)
+    with open(log) as f:
+        calls = f.read().split("\n")
+    calls = [c for c in calls if c]
+    check(len(calls) == 1, "slurm: one sbatch call for the one point (reports and figures run locally)")
+    c = calls[0]
+    for part in ("--parsable", "--cpus-per-task=1", "--ntasks=1", "--time=", "--mem=", "--job-name=gouge-shear-"):
+        check(part in c, f"slurm: sbatch gets {part}")
+    minutes = int(c.split("--time=")[1].split()[0])
+    check(10 <= minutes <= 20, f"slurm: --time={minutes} min: a seconds-long point gets the 10 min pad (+1)")
+    load(out, "one-point", "fig2a")
+
+
+if __name__ == "__main__":
+    need()
+    mode, gouge, out = sys.argv[1:4]
+    if os.path.exists(out):
+        shutil.rmtree(out)
+    os.makedirs(out)
+    {"theory": theory, "tiny": tiny, "slurm-dry-run": slurm_dry_run, "slurm": slurm}[mode](gouge, out)
+    print("PASS")
