@@ -38,11 +38,16 @@ class Context:
 
     def runs(self, sweep=None):
         names = [sweep] if sweep else self.spec.get("sweeps", [])
-        out = []
+        out, seen = [], set()
         for s in names:
             if s not in self._runs:
                 self._runs[s] = rn.load_runs(os.path.join(self.base, "sweeps", s, "runs"))
-            out += self._runs[s]
+            for r in self._runs[s]:     # a point shared by two sweeps counts once
+                if os.path.basename(r.path) not in seen:
+                    seen.add(os.path.basename(r.path))
+                    out.append(r)
+        for k, v in (self.spec.get("select") or {}).items():   # e.g. select: {particles.n: 64}
+            out = [r for r in out if math.isclose(float(r.attrs[k]), float(v), rel_tol=1e-9)]
         if not out:
             raise SystemExit(f"{self.fig}: no runs in sweeps {names}")
         return out

@@ -90,14 +90,33 @@ class Cache:
                 self.data = json.load(f)
         self.dirty = False
 
-    def get(self, gouge, scene, sets):
+    @staticmethod
+    def _key(scene, sets):
         with open(scene) as f:
             text = f.read()
-        k = hashlib.sha256((text + json.dumps(sets, sort_keys=True, default=str)).encode()).hexdigest()
+        return hashlib.sha256((text + json.dumps(sets, sort_keys=True, default=str)).encode()).hexdigest()
+
+    def get(self, gouge, scene, sets):
+        k = self._key(scene, sets)
         if k not in self.data:
             self.data[k] = resolve(gouge, scene, sets)
             self.dirty = True
         return self.data[k]
+
+    def prefetch(self, gouge, scene, list_of_sets, workers=8):
+        """Resolve the scenes not cached yet, several gouge processes at a time."""
+        from concurrent.futures import ThreadPoolExecutor
+        todo = {}
+        for sets in list_of_sets:
+            k = self._key(scene, sets)
+            if k not in self.data:
+                todo[k] = sets
+        if not todo:
+            return
+        with ThreadPoolExecutor(workers) as ex:
+            for k, res in zip(todo, ex.map(lambda st: resolve(gouge, scene, st), todo.values())):
+                self.data[k] = res
+        self.dirty = True
 
     def save(self):
         if self.path and self.dirty:
@@ -112,14 +131,18 @@ def sweep_points(preset: dict, repo: str, gouge: str, cache: Cache | None = None
     """{sweep name: [Point]} for every sweep of the preset."""
     cache = cache or Cache(None)
     scene = os.path.join(repo, preset["scene"])
-    out = {}
-    for sname, grids in preset["sweeps"].items():
-        pts, seen = [], set()
+    def point_sets(grids):
         for grid in grids:
             for values in expand_grid(grid):
                 sets = dict(preset["set"])
                 sets.update(values)
-                sets = {k: _fmt(v) for k, v in sets.items()}
+                yield {k: _fmt(v) for k, v in sets.items()}
+
+    cache.prefetch(gouge, scene, [st for grids in preset["sweeps"].values() for st in point_sets(grids)])
+    out = {}
+    for sname, grids in preset["sweeps"].items():
+        pts, seen = [], set()
+        for sets in point_sets(grids):
                 res = cache.get(gouge, scene, sets)
                 name = point_name(res)
                 if name not in seen:
