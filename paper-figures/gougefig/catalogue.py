@@ -56,6 +56,37 @@ FIGURES = {
 }
 
 
+# What each figure draws: axes, scales, lines (the paper's, from its captions and text).
+SHOWS = {
+    "fig1a": "mu against I (symlog I axis): the steady flow curve of Eq. 2 (black) and the trajectory of "
+             "`gouge theory loop` (tau dI/dt = mu_app - mu(I)) ramping mu_app up (red) and down (blue); "
+             "dotted lines mark mu_start and mu_stop. The paper's panel is a sketch; this one is the model's dynamics.",
+    "fig1b": "mu(I) - mu(I0) against I (log I) at the preset's largest N, one curve per Delta, seeds combined; "
+             "I0 is each curve's smallest I.",
+    "fig1c": "mu(I) - mu(I0) against I (log I) at fixed Delta, one curve per N, seeds combined.",
+    "fig1d": "mu(I) - mu(I0) of Eq. 2 (g = 1 - b chi, mu_c = 0.2, c1 = 1.4, b = 0.3) against I (log) for "
+             "Delta = 1e-2 ... 1e-5; chi from the closure, or with `calibrate` from the sweep's Eq. A.1 fit at a1 = 0.",
+    "fig2a": "chi against I (log-log), one colour per Delta.",
+    "fig2b": "chi against s = I/Delta^(1/4) (log-log); dotted: Eq. 8 (chi_c = 0); dash-dotted: Eq. A.2 with the "
+             "sweep's chi_c and C Q.",
+    "fig4a": "P(x) against x (log-log) at the sweep's smallest Delta, one curve per I; dashed slope -1/3.",
+    "fig4b": "P(x) s^0.8 against x / s^0.8, s = I/Delta^(1/4) (log-log); dashed slope -1/3.",
+    "fig5a": "R proxy (1/2 m <u_N^2>)/(1/2 k Delta^2 D^2) against I (log-log), one colour per Delta.",
+    "fig5b": "R proxy against s = I/Delta^(1/4) (log-log); dotted slope 1.6 (the paper's measured gamma).",
+    "fig6a": "L_T (rms slip speed at sliding contacts over gammadot D) against s (log-log); dotted s^(-2/5).",
+    "fig6b": "mu(I) of Eq. 2 with chi from Eq. 13 (external noise V) against I (log) at Delta = 1e-4, one curve per V.",
+    "figA1a": "Delta_mu_hyst = mu(I0) - mu(I*) against N (log), one curve per Delta, mu_p = 0.3; error bars the "
+              "larger of the propagated point errors and the SI halves protocol.",
+    "figA1b": "as A.1a for mu_p = 0.",
+    "figA2a": "mu(I) - mu(I0) of frictionless disks against I (log) at Delta = 10^-2.8, one curve per N.",
+    "figA2b": "mu(I) - mu(I0) of frictionless disks against I (log) at fixed N, one curve per Delta.",
+    "figA3a": "mu at the smallest I of the sweep (the quasi-static mu_c) against mu_p.",
+    "figA3b": "chi against s (log-log) per N with the Eq. A.1 fits of `gouge report` (grey).",
+    "figA4a": "chi - chi_c(N) against s (log x, symlog y) per N, chi_c from each N's Eq. A.1 fit.",
+    "figA4b": "chi_c from the Eq. A.1 fits against N (log N) with 95% intervals.",
+}
+
+
 def figures_of(preset: dict) -> dict:
     """{figure: spec} a preset makes: the theory figures plus those it lists."""
     out = {f: {} for f in sorted(THEORY)}

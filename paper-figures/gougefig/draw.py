@@ -188,7 +188,7 @@ def comp_sentence(c, name, paper_note=""):
     return s + paper_note
 
 
-def scatter_vs(ctx, ax, runs, y, x, by="contact.delta", label=r"$\Delta$ = {:.0e}"):
+def scatter_vs(ctx, ax, runs, y, x, by="contact.delta", label="Δ = {:.0e}"):
     data = {}
     groups = rn.group_by(runs, by)
     cmap = ctx.plt.get_cmap("plasma")
@@ -342,11 +342,11 @@ def _mu_fig(ctx, ax, by, label):
 
 
 def fig1b(ctx, ax):
-    return _mu_fig(ctx, ax, "contact.delta", lambda d: rf"$\Delta$ = {d:.0e}")
+    return _mu_fig(ctx, ax, "contact.delta", lambda d: f"Δ = {d:.0e}")
 
 
 def fig1c(ctx, ax):
-    return _mu_fig(ctx, ax, "particles.n", lambda n: rf"$N$ = {n}")
+    return _mu_fig(ctx, ax, "particles.n", lambda n: f"N = {n}")
 
 
 figA2a = fig1c
@@ -381,7 +381,7 @@ def fig2b(ctx, ax):
     s = np.logspace(math.log10(lo) - 0.3, math.log10(hi) + 0.3, 80)
     cal, src = ctx.calibration()
     rep = ctx.report()
-    cl = ctx.theory("closure", I=list(s), Delta=1.0, **cal)   # I/Delta^(1/4) = s at Delta = 1
+    cl = ctx.theory("closure", I=list(s), Delta=1.0, chi_c=0.0, **cal)   # I/Delta^(1/4) = s at Delta = 1
     ax.plot(cl["I"], cl["chi"], "k:", lw=1.2, label="Eq. 8 (Eq. 9)")
     theory = dict(eq8=dict(s=cl["I"].tolist(), chi=cl["chi"].tolist()))
     forms = [f for f in (rep or {}).get("chi_form", []) if f.get("status") == "ok"]
@@ -550,7 +550,7 @@ def figA3a(ctx, ax):
 
 def figA3b(ctx, ax):
     runs = ctx.runs()
-    data = scatter_vs(ctx, ax, runs, "chi", "s", by="particles.n", label=r"$N$ = {}")
+    data = scatter_vs(ctx, ax, runs, "chi", "s", by="particles.n", label="N = {}")
     rep = ctx.report()
     forms = [f for f in (rep or {}).get("chi_form", []) if f.get("status") == "ok"]
     lo, hi = s_range(data)
@@ -611,7 +611,8 @@ def figA4b(ctx, ax):
     ax.set_ylabel(r"$\chi_c$")
     c = comparison(ctx.report(), "chi_c_decay")
     dec = len(rows) >= 2 and rows[-1]["hi"] < rows[0]["lo"]
-    v = (", ".join(f"N = {r['N']:g}: chi_c = {r['chi_c']:.3g} (95% [{r['lo']:.3g}, {r['hi']:.3g}])" for r in rows)
+    v = ((", ".join(f"N = {r['N']:g}: chi_c = {r['chi_c']:.3g} (95% [{r['lo']:.3g}, {r['hi']:.3g}])" for r in rows)
+          or "no N with a converged Eq. A.1 fit")
          + f"; decrease from smallest to largest N {'resolved (95% intervals apart)' if dec else 'not resolved'}; "
          + comp_sentence(c, "decay exponent of chi_c(N)"))
     return dict(data=rows, verdict=v, verdict_numbers=dict(decrease_resolved=bool(dec)))

@@ -1,4 +1,5 @@
-# tiny: seconds per point, for CI and for trying the pipeline (not physics: N = 64, strain 0.4).
+# tiny: seconds per point, for CI and for trying the pipeline (not physics: N = 32-64,
+# strain 0.2 + 0.4). It makes every figure, so ctest exercises every figure's code.
 # A preset: a base scene, keys set for every point, sweeps (lists of grids; a grid is the
 # product of its key lists times its optional `zip` entries), and the figures made from them.
 # Copy this file to presets/NAME.yaml to make your own preset (paper-figures/README.md).
@@ -12,5 +13,33 @@ sweeps:
   chi:
     - contact.delta: [1.0e-2, 1.0e-3]
       drive.inertial_number: [3.0e-2, 1.0e-2, 3.0e-3]
+  chi_N:
+    - particles.n: [32, 64]
+      contact.delta: [1.0e-3]
+      drive.inertial_number: [3.0e-2, 1.0e-2, 3.0e-3]
+  frictionless:
+    - contact.mu_p: [0.0]
+      contact.delta: [1.0e-2]
+      drive.inertial_number: [3.0e-2, 1.0e-2, 3.0e-3]
+  mu_p:
+    - contact.mu_p: [0.0, 0.3]
+      contact.delta: [1.0e-2]
+      drive.inertial_number: [3.0e-3]
 figures:
+  fig1b: {sweeps: [chi]}
+  fig1c: {sweeps: [chi_N]}
+  fig2a: {sweeps: [chi]}
   fig2b: {sweeps: [chi], reports: [chi], calibrate: chi}
+  fig4a: {sweeps: [chi], reports: [chi]}
+  fig4b: {sweeps: [chi], reports: [chi]}
+  fig5a: {sweeps: [chi]}
+  fig5b: {sweeps: [chi], reports: [chi]}
+  fig6a: {sweeps: [chi], reports: [chi]}
+  figA1a: {sweeps: [chi, chi_N]}
+  figA1b: {sweeps: [frictionless]}
+  figA2a: {sweeps: [frictionless], select: {contact.delta: 1.0e-2}}
+  figA2b: {sweeps: [frictionless], select: {particles.n: 64}}
+  figA3a: {sweeps: [mu_p]}
+  figA3b: {sweeps: [chi_N], reports: [chi_N]}
+  figA4a: {sweeps: [chi_N], reports: [chi_N]}
+  figA4b: {sweeps: [chi_N], reports: [chi_N]}

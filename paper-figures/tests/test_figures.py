@@ -86,21 +86,39 @@ def theory(gouge, out):
     check(min(n["V_without_minimum"]) > max(n["V_with_minimum"]), "fig6b: one threshold in V")
 
 
+SIMULATION = ["fig1b", "fig1c", "fig2a", "fig2b", "fig4a", "fig4b", "fig5a", "fig5b", "fig6a",
+              "figA1a", "figA1b", "figA2a", "figA2b", "figA3a", "figA3b", "figA4a", "figA4b"]
+
+
 def tiny(gouge, out):
-    make(gouge, out, "fig2b", "--preset", "tiny", "--cores", "2")
+    """Every simulation figure on the tiny preset: gouge shear -> Snakemake -> gouge report -> figure."""
+    make(gouge, out, *SIMULATION, "--preset", "tiny", "--cores", "2")
+    for fig in SIMULATION:
+        load(out, "tiny", fig)
     j = load(out, "tiny", "fig2b")
     groups = j["data"]
-    check(sorted(groups) == ["$\\Delta$ = 1e-02", "$\\Delta$ = 1e-03"], "fig2b: one curve per Delta of the sweep")
+    check(sorted(groups) == ["Δ = 1e-02", "Δ = 1e-03"], "fig2b: one curve per Delta of the sweep")
     for lab, rows in groups.items():
         check(len(rows) == 3, f"fig2b: {lab}: three points (one per I)")
         for r in rows:
             check(0 < r["y"] < 1 and r["y_err"] > 0, f"fig2b: {lab}: chi = {r['y']:.3f} in (0, 1) with an error")
             delta = float(r["key"][1])
-            check(r["x"] > 0 and math.isfinite(r["x"]), "fig2b: s = I/Delta^(1/4) positive")
+            i_meas = r["x"] * delta ** 0.25
+            check(r["x"] > 0 and 0.1 < i_meas / float(r["key"][3]) < 10,
+                  "fig2b: s = I/Delta^(1/4) from the measured I, within a factor 10 of the imposed I")
     check("eq8" in j["theory"] and len(j["theory"]["eq8"]["chi"]) > 10, "fig2b: the Eq. 8 line")
     check("eqA2" in j["theory"], "fig2b: the Eq. A.2 line (chi_c from the sweep's report)")
     check(j["theory_source"].startswith("calibrated"), "fig2b: theory prefactors calibrated from the sweep")
-    # Shared points are never recomputed: a second make runs nothing.
+    j = load(out, "tiny", "fig1b")
+    for lab, h in j["hysteresis"].items():
+        check(h["n_points"] == 3 and h["error"] > 0 and h["strain_needed_per_point_3sigma"] > 0,
+              f"fig1b: {lab}: Delta_mu_hyst with an error and the strain a 3 sigma resolution needs")
+    j = load(out, "tiny", "figA3a")
+    check([r["mu_p"] for r in j["data"]] == [0.0, 0.3], "figA3a: one point per mu_p")
+    j = load(out, "tiny", "fig4a")
+    check(len(j["data"]) == 3 and all(len(d["P"]) > 5 for d in j["data"].values()),
+          "fig4a: P(x) of the three runs at the smallest Delta")
+    # Finished points are never recomputed: a second make has nothing to do.
     r = make(gouge, out, "fig2b", "--preset", "tiny", "--cores", "2", "--dry-run", capture=True)
     check("Nothing to be done" in r.stdout + r.stderr, "second make: nothing to be done")
 

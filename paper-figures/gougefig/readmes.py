@@ -1,0 +1,90 @@
+"""Write paper-figures/FIG/README.md for every figure: what it shows, the paper's claim,
+the command, the estimated and measured cost per preset, and the verdict of the last run.
+
+    python3 -m gougefig.readmes --out OUT --gouge GOUGE
+
+Estimated cost: the dry-run model (rates.yaml and each point's steps). Measured cost: the sum
+of /info/wall_time_seconds of the figure's points found in OUT/runs (one thread each).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+
+from . import catalogue, runs as rn, sweep as sw
+
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REPO = os.path.dirname(HERE)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", required=True, nargs="+", help="output folders of make (searched in order)")
+    ap.add_argument("--gouge", required=True)
+    ap.add_argument("--presets", nargs="+", default=["tiny", "quick", "paper"])
+    a = ap.parse_args()
+    rates = sw.load_rates(os.path.join(HERE, "rates.yaml"))
+    cache = sw.Cache(os.path.join(a.out[0], "runs", ".resolved-scenes.json"))
+    cost = {}    # fig -> preset -> dict
+    for pname in a.presets:
+        preset = sw.load_preset(os.path.join(HERE, "presets", pname + ".yaml"))
+        pts = sw.sweep_points(preset, REPO, a.gouge, cache)
+        for fig, spec in catalogue.figures_of(preset).items():
+            names = {p.name: p for s in spec.get("sweeps", []) for p in pts[s]}
+            est = sum(sw.estimate(p, rates)["seconds"] for p in names.values()) / 3600
+            measured, found = 0.0, 0
+            for n in names:
+                for o in a.out:
+                    f = os.path.join(o, "runs", n + ".h5")
+                    if os.path.exists(f):
+                        measured += rn.read_run(f).info.get("wall_time_seconds", 0.0)
+                        found += 1
+                        break
+            verdict = None
+            for o in a.out:
+                j = os.path.join(o, pname, fig, fig + ".json")
+                if os.path.exists(j):
+                    with open(j) as fh:
+                        verdict = json.load(fh)["verdict"]
+                    break
+            cost.setdefault(fig, {})[pname] = dict(points=len(names), est_h=est, measured_s=measured,
+                                                   found=found, verdict=verdict)
+    for fig, meta in catalogue.FIGURES.items():
+        lines = [f"# {fig}: {meta['title']}", "", catalogue.SHOWS[fig], "",
+                 f"**The paper's claim.** {meta['claim']}", "",
+                 "```sh", f"paper-figures/make {fig} --preset quick --cores 2", "```", "",
+                 f"Output: `out/figures/PRESET/{fig}/{fig}.png`, `.pdf` and `.json` (the numbers plotted, the "
+                 "theory lines and their source, and the verdict).", ""]
+        if fig in catalogue.THEORY:
+            lines += ["**Theory line.** From `gouge theory` with the paper's parameters; with `calibrate: SWEEP` "
+                      "in the preset (quick and paper calibrate from their `chi` sweep) the closure's prefactors "
+                      "come from that sweep's `gouge report` (its parameter file through `gouge theory --params` "
+                      "when the report writes one, otherwise C_R, C_L, C_chi from `report.json`); the JSON's "
+                      "`theory_source` says which.", ""]
+        elif fig in ("fig2b",):
+            lines += ["**Theory lines.** Eq. 8 from `gouge theory closure` and Eq. A.2 from `gouge theory "
+                      "finite-size`, prefactors, χ_c and C·Q from the same sweep's `gouge report` (see `theory_source`).", ""]
+        lines += ["## Cost", "", "| preset | points | estimated core-hours | measured core-hours (points found) |",
+                  "| --- | --- | --- | --- |"]
+        for pname, c in cost.get(fig, {}).items():
+            m = f"{c['measured_s'] / 3600:.3g} ({c['found']} of {c['points']})" if c["found"] else "not run"
+            lines.append(f"| {pname} | {c['points']} | {c['est_h']:.3g} | {m} |")
+        lines += ["", "Estimated: the `--dry-run` model (paper-figures/README.md, rates measured on a loaded "
+                  "2-core machine); measured: the sum of the points' `/info/wall_time_seconds`, one thread each. "
+                  "Points shared with other figures are counted in each.", "", "## Verdicts", ""]
+        for pname, c in cost.get(fig, {}).items():
+            if c["verdict"]:
+                lines.append(f"- **{pname}**: {c['verdict']}")
+        if not any(c["verdict"] for c in cost.get(fig, {}).values()):
+            lines.append("- not run yet")
+        d = os.path.join(HERE, fig)
+        os.makedirs(d, exist_ok=True)
+        with open(os.path.join(d, "README.md"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+    cache.save()
+    print(f"wrote {len(catalogue.FIGURES)} READMEs")
+
+
+if __name__ == "__main__":
+    main()
