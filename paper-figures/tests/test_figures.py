@@ -107,7 +107,10 @@ def tiny(gouge, out):
             check(r["x"] > 0 and 0.1 < i_meas / float(r["key"][3]) < 10,
                   "fig2b: s = I/Delta^(1/4) from the measured I, within a factor 10 of the imposed I")
     check("eq8" in j["theory"] and len(j["theory"]["eq8"]["chi"]) > 10, "fig2b: the Eq. 8 line")
-    check("eqA2" in j["theory"], "fig2b: the Eq. A.2 line (chi_c from the sweep's report)")
+    with open(os.path.join(out, "tiny", "sweeps", "chi", "report", "report.json")) as f:
+        forms = [c for c in json.load(f).get("chi_form", []) if c.get("status") == "ok"]
+    # Eq. A.2 needs chi_c from a converged Eq. A.1 fit (4 parameters on 6 tiny points: not always).
+    check(("eqA2" in j["theory"]) == bool(forms), "fig2b: the Eq. A.2 line exactly when the report has chi_c")
     check(j["theory_source"].startswith("calibrated"), "fig2b: theory prefactors calibrated from the sweep")
     j = load(out, "tiny", "fig1b")
     for lab, h in j["hysteresis"].items():
