@@ -2,10 +2,10 @@
 # gouge shear -> Snakemake -> gouge report -> figure, the Slurm profile). Python is Debian's
 # (/usr/bin/python3: the python3 first on PATH may not see Debian's h5py). A test whose
 # packages are missing exits 77, which ctest reports as skipped.
-set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with h5py, matplotlib, yaml")
+set(GOUGE_FIGURES_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with h5py, matplotlib, yaml")
 foreach(mode theory tiny slurm-dry-run slurm)
   add_test(NAME "figures: ${mode}"
-           COMMAND ${GOUGE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_figures.py ${mode}
+           COMMAND ${GOUGE_FIGURES_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_figures.py ${mode}
                    $<TARGET_FILE:gouge> ${CMAKE_CURRENT_BINARY_DIR}/test-${mode})
   set_tests_properties("figures: ${mode}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
                        ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;MPLBACKEND=Agg")
