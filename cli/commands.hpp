@@ -5,6 +5,12 @@
 #include <CLI/CLI.hpp>
 
 namespace gouge::cli {
+// Thrown by a command that has said what happened and must end the process with this status
+// (gouge shear stopped by a signal: 128 + the signal's number).
+struct ExitStatus {
+  int status;
+};
+
 void register_shear(CLI::App& app);   // cli/shear_command.cpp
 void register_bench(CLI::App& app);   // cli/bench_command.cpp
 void register_theory(CLI::App& app);  // cli/theory_command.cpp

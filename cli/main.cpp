@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const gouge::cli::ExitStatus& e) {
+    return e.status;
   } catch (const gouge::ConfigError& e) {
     fmt::print(stderr, "gouge: error: {}\n", e.what());
     return 2;

@@ -1,6 +1,11 @@
-// gouge shear SCENE.toml --out RUN.h5 [--set section.key=value ...]
+// gouge shear SCENE.toml --out RUN.h5 [--set section.key=value ...] [--checkpoint-every S] [--overwrite]
 // Loads and checks the scene, runs it (dem::run_shear), writes the run file and prints a
 // one-line summary. Progress: a redrawn bar on a terminal, a few plain lines otherwise.
+// Checkpoints (docs/checkpoint.md): every --checkpoint-every seconds of wall time and on
+// SIGINT, SIGTERM, SIGUSR1 the run's state goes to RUN.h5.ckpt; after a signal the command
+// exits 128 + the signal's number (130, 143, 138) and says how to resume: rerunning the same
+// command resumes, and a finished RUN.h5 is not recomputed unless --overwrite.
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,13 +18,29 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "gouge/dem/io/checkpoint_file.hpp"
 #include "gouge/dem/io/run_writer.hpp"
 #include "gouge/dem/io/scene_toml.hpp"
+#include "gouge/dem/run/checkpoint.hpp"
 #include "gouge/dem/shear.hpp"
 #include "gouge/support/error.hpp"
 
 namespace gouge::cli {
 namespace {
+
+// The signal that asked the run to stop (0: none). The handler only sets it; the run polls it
+// between steps (CheckpointControl), writes a checkpoint and stops.
+volatile sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGUSR1: return "SIGUSR1";
+    default: return "a signal";
+  }
+}
 
 struct ShearArgs {
   std::string scene;
@@ -28,6 +49,8 @@ struct ShearArgs {
   bool quiet = false;
   bool list_keys = false;
   bool print_scene = false;
+  double checkpoint_every = 600;  // [s] of wall time; 0: only on signals
+  bool overwrite = false;
 };
 
 // The key table of docs/scene.md, generated from the parser's own table.
@@ -106,11 +129,64 @@ void run(const ShearArgs& args) {
     return;
   }
   if (args.out.empty()) throw ConfigError("--out", "an output file is required");
+  // the handlers first: a signal during start-up then stops the run at its first boundary
+  g_signal = 0;
+  struct sigaction sa{};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
   const dem::Scene scene = dem::io::load_scene(args.scene, args.set);
   check_writable(args.out);
+  namespace fs = std::filesystem;
+  const std::string ckpt_path = dem::io::checkpoint_path(args.out);
+  const std::string scene_toml = dem::io::to_toml(scene);
+  if (args.overwrite) {
+    dem::io::remove_checkpoints(ckpt_path);
+  } else if (fs::exists(args.out)) {
+    // a run file appears only complete (written to a temporary name and renamed)
+    fmt::print("{}: done (the run file exists; --overwrite recomputes it)\n", args.out);
+    dem::io::remove_checkpoints(ckpt_path);  // left by a run stopped between writing and cleaning up
+    return;
+  }
+  dem::io::LoadedCheckpoint resume = dem::io::read_checkpoint(ckpt_path, scene_toml);
+  for (const auto& w : resume.warnings) fmt::print(stderr, "gouge shear: warning: {}; using the previous one\n", w);
+  if (!resume.payload.empty() && !args.quiet) fmt::print(stderr, "gouge shear: resuming from {}\n", resume.file);
+
+  using clock = std::chrono::steady_clock;
+  auto last = clock::now();
+  dem::CheckpointControl ck;
+  ck.due = [&] {
+    return g_signal != 0 ||
+           (args.checkpoint_every > 0 &&
+            std::chrono::duration<double>(clock::now() - last).count() >= args.checkpoint_every);
+  };
+  ck.save = [&](const std::string& bytes) {
+    try {
+      dem::io::write_checkpoint(ckpt_path, scene_toml, bytes);
+    } catch (const IoError& e) {
+      if (g_signal != 0) throw;  // stopping: without a checkpoint the run must not claim one
+      // a full disk must not end a week-long run: it goes on, and tries again next interval
+      fmt::print(stderr, "gouge shear: warning: {}; the run goes on\n", e.what());
+    }
+    last = clock::now();
+  };
+  ck.stop = [] { return g_signal != 0; };
+  if (!resume.payload.empty()) ck.resume = &resume.payload;
+
   ProgressPrinter printer(args.quiet);
-  const dem::RunOutput out = dem::run_shear(scene, [&printer](const dem::Progress& p) { printer(p); });
+  dem::RunOutput out;
+  try {
+    out = dem::run_shear(scene, [&printer](const dem::Progress& p) { printer(p); }, ck);
+  } catch (const dem::RunInterrupted& e) {
+    const int sig = g_signal;
+    fmt::print(stderr,
+               "\ngouge shear: {} received: {}; checkpoint written to {}.\n"
+               "gouge shear: to resume, run the same command again.\n",
+               signal_name(sig), e.what(), ckpt_path);
+    throw ExitStatus{128 + sig};
+  }
   dem::io::write_run(args.out, scene, out);
+  dem::io::remove_checkpoints(ckpt_path);
 
   std::string line = fmt::format("{}:", args.out);
   for (const char* name : {"mu", "I", "Delta", "phi", "chi"}) {
@@ -131,6 +207,12 @@ void register_shear(CLI::App& app) {
   sub->add_option("--set", args->set, "override one scene key, e.g. --set contact.mu_p=0 (repeatable)")
       ->allow_extra_args(false);
   sub->add_flag("--quiet,-q", args->quiet, "no progress output");
+  sub->add_option("--checkpoint-every", args->checkpoint_every,
+                  "seconds of wall time between checkpoints (RUN.h5.ckpt; default 600, 0: only on SIGINT, "
+                  "SIGTERM, SIGUSR1); rerunning the same command resumes")
+      ->check(CLI::Range(0.0, 1e9));
+  sub->add_flag("--overwrite", args->overwrite,
+                "recompute even if the run file exists, discarding any checkpoint");
   sub->add_flag("--list-keys", args->list_keys, "print every scene key with its range and default (markdown)");
   sub->add_flag("--print-scene", args->print_scene,
                 "print the resolved scene (defaults filled in, --set applied) as TOML and exit without running");

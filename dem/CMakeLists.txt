@@ -4,6 +4,7 @@ add_library(gouge_dem STATIC ${dem_sources})
 target_include_directories(gouge_dem PUBLIC include)
 target_link_libraries(gouge_dem PUBLIC gouge_support)
 target_link_libraries(gouge_dem PUBLIC Eigen3::Eigen Boost::headers tomlplusplus::tomlplusplus HDF5::HDF5 fmt::fmt)
+target_link_libraries(gouge_dem PRIVATE ZLIB::ZLIB)
 # No FMA contraction: the sampling and non-sampling instantiations of the force loop must round
 # identically (observing must not change the trajectory), also under GOUGE_NATIVE, and the
 # vectorised pair loop like the scalar one. No errno from sqrt: the check is a branch that

@@ -7,7 +7,7 @@
 set -euo pipefail
 
 packages=(cmake g++ make pkg-config
-          libeigen3-dev libgsl-dev libboost-dev libhdf5-dev hdf5-tools
+          libeigen3-dev libgsl-dev libboost-dev libhdf5-dev hdf5-tools zlib1g-dev
           catch2 libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
           libbenchmark-dev
           pybind11-dev python3-dev python3-pytest

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -22,6 +24,8 @@
 #include "gouge/dem/io/scene_toml.hpp"
 #include "gouge/dem/observe/contact_sample.hpp"
 #include "gouge/dem/prepare/placement.hpp"
+#include "gouge/dem/run/checkpoint.hpp"
+#include "gouge/dem/run/protocol.hpp"
 #include "gouge/dem/shear.hpp"
 #include "gouge/dem/shear_state.hpp"
 #include "gouge/support/error.hpp"
@@ -217,6 +221,27 @@ struct Recorder {
     for (auto& s : series) if (s.name == name) return s.values;
     throw std::logic_error(std::string("Recorder: no series ") + name);
   }
+  // The accumulators (a checkpoint's part of the observers).
+  void serialize(Archive& ar) {
+    ar.tag(0x5245434f);  // "RECO"
+    std::uint64_t ns = series.size();
+    ar.value(ns);
+    if (ar.loading() && ns != series.size())
+      throw CheckpointError("checkpoint's time series do not match the scene's [measure] keys");
+    for (auto& se : series) ar.vector(se.values);
+    ar.vector(p_shear);
+    ar.vector(pdf.counts);
+    ar.value(pdf.below);
+    ar.value(pdf.above);
+    ar.value(pdf.total);
+    ar.vector(vsum);
+    ar.vector(areasum);
+    ar.vector(cnt);
+    for (auto& v : bvsum) ar.vector(v);
+    for (auto& v : bcnt) ar.vector(v);
+    ar.value(H_sum);
+    ar.value(profile_samples);
+  }
   bool has(const char* name) const {
     for (auto& s : series) if (s.name == name) return true;
     return false;
@@ -327,8 +352,260 @@ struct Recorder {
   }
 };
 
+// ---- the protocol of a shear run: prepare, transient, measure (run/protocol.hpp) ----
+
+// A wall-clock point in a checkpoint: saved as the seconds since it, restored as now minus
+// those (wall times only feed the run's timing attributes, never its results).
+void serialize_clock(Archive& ar, clock_type::time_point& t) {
+  double since = ar.loading() ? 0.0 : seconds_since(t);
+  ar.value(since);
+  if (ar.loading())
+    t = clock_type::now() - std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(since));
+}
+
+// What the phases of one run share: the scene, the run's facts, the observers and the guard.
 template <class Law, class DriveT>
-RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& s) {
+struct RunContext {
+  static constexpr bool walls = std::is_same_v<DriveT, RoughWalls>;
+  RunContext(const Scene& sc_, const ProgressCallback& progress_, RunInfo& info_, Recorder& rec_,
+             std::function<void()> guard_)
+      : sc(sc_), progress(progress_), info(info_), rec(rec_), guard(std::move(guard_)) {}
+  const Scene& sc;
+  const ProgressCallback& progress;
+  RunInfo& info;
+  Recorder& rec;                       // the measure phase's observers
+  std::function<void()> guard;         // NaN / overlap / gap check
+  double dt = 0, t_c = 0, free_area = 0;
+  double mu_p = 0;
+  // from the start of shear (TransientPhase::begin), for the run's timings
+  StepTimers timers0;
+  std::int64_t rebuilds0 = 0;
+  clock_type::time_point t_shear;
+  double seconds_measure = 0;
+
+  void report(const char* phase, double strain, double target, std::int64_t steps, double secs) const {
+    if (progress) progress(Progress{phase, strain, target, steps, secs});
+  }
+  // What carries over between phases; `timers` are the simulation's (restarted at 0 by a
+  // resumed run: timers0 then holds minus the time spent before the checkpoint).
+  void serialize(Archive& ar, const StepTimers& timers) {
+    ar.tag(0x43545854);  // "CTXT"
+    ar.value(info.steps_prepare);
+    ar.value(info.steps_transient);
+    ar.value(info.steps_measure);
+    ar.value(info.L_x);
+    ar.value(info.L_y);
+    ar.value(rebuilds0);
+    StepTimers spent{timers.force - timers0.force, timers.neighbors - timers0.neighbors,
+                     timers.integrate - timers0.integrate};
+    ar.value(spent);
+    if (ar.loading()) timers0 = {timers.force - spent.force, timers.neighbors - spent.neighbors,
+                                 timers.integrate - spent.integrate};
+    serialize_clock(ar, t_shear);
+    ar.value(seconds_measure);
+  }
+};
+
+// Compression to the target pressure (or φ), checked at the end of windows of steps over which
+// the pressure on the walls (or in the box) is averaged.
+template <class Law, class DriveT>
+class PreparePhase final : public Phase<Simulation<Law, DriveT>> {
+  using Sim = Simulation<Law, DriveT>;
+  static constexpr bool walls = RunContext<Law, DriveT>::walls;
+
+ public:
+  explicit PreparePhase(RunContext<Law, DriveT>& c)
+      : c_(c), window_(std::max<std::int64_t>(200, std::llround(20 * c.t_c / c.dt))) {}
+  const char* name() const override { return "prepare"; }
+  void begin(Sim&) override {
+    t0_ = clock_type::now();
+    c_.report("prepare", 0, c_.sc.prepare.max_time, 0, 0);
+  }
+  std::int64_t plain_steps_before_event(std::int64_t steps) const override { return window_ - steps % window_; }
+  bool wants_every_step() const override { return true; }
+  void on_step(const Sim& sim) override {
+    const RunState& s = sim.state();
+    if constexpr (walls) {
+      double fb = 0;
+      for (int a = s.n_free; a < s.n_free + s.n_bottom; ++a) fb -= s.fy[a];
+      acc_a_ += s.wall_top_fy / s.L_x;
+      acc_b_ += fb / s.L_x;
+    } else {
+      acc_a_ += 0.5 * (s.sigma_xx_last + s.sigma_yy_last);
+    }
+  }
+  // The end of a window: converged, or go on (or give up past prepare.max_time).
+  std::int64_t event(Sim& sim, std::int64_t steps) override {
+    const Scene& sc = c_.sc;
+    const RunState& s = sim.state();
+    const double tol = sc.prepare.tolerance;
+    const auto window = static_cast<double>(window_);
+    if constexpr (walls) {
+      done_ = std::abs(acc_a_ / window - 1) < tol && std::abs(acc_b_ / window - 1) < tol;
+    } else if (sc.drive.control == Control::volume) {
+      done_ = std::abs(c_.free_area / (s.L_x * s.L_y) / sc.drive.phi - 1) < 1e-12;
+    } else {
+      done_ = std::abs(acc_a_ / window - 1) < tol;
+    }
+    const double t = static_cast<double>(steps) * c_.dt;
+    c_.report("prepare", t, sc.prepare.max_time, steps, seconds_since(t0_));
+    if (!done_ && t > sc.prepare.max_time)
+      throw NumericalError(fmt::format(
+          "preparation did not reach the target {} within prepare.max_time = {:g} (reached {:.4g}); "
+          "raise prepare.max_time or prepare.tolerance",
+          walls ? "wall force p L_x" : (sc.drive.control == Control::volume ? "packing fraction" : "pressure"),
+          sc.prepare.max_time,
+          !walls && sc.drive.control == Control::volume ? c_.free_area / (s.L_x * s.L_y) : acc_a_ / window));
+    acc_a_ = acc_b_ = 0;
+    return 0;
+  }
+  bool done() const override { return done_; }
+  void end(Sim&, std::int64_t steps) override { c_.info.steps_prepare = steps; }
+  void serialize(Archive& ar) override {
+    ar.value(acc_a_);
+    ar.value(acc_b_);
+    ar.value(done_);
+    serialize_clock(ar, t0_);
+  }
+
+ private:
+  RunContext<Law, DriveT>& c_;
+  std::int64_t window_;
+  double acc_a_ = 0, acc_b_ = 0;  // the window's sums (walls: top, bottom wall force / (p L_x))
+  bool done_ = false;
+  clock_type::time_point t0_;
+};
+
+// Shear from rest to steady flow over run.strain_transient, not measured.
+template <class Law, class DriveT>
+class TransientPhase final : public Phase<Simulation<Law, DriveT>> {
+  using Sim = Simulation<Law, DriveT>;
+  static constexpr bool walls = RunContext<Law, DriveT>::walls;
+
+ public:
+  explicit TransientPhase(RunContext<Law, DriveT>& c)
+      : c_(c),
+        steps_(static_cast<std::int64_t>(std::ceil(c.sc.run.strain_transient / (c.sc.drive.inertial_number * c.dt)))) {}
+  const char* name() const override { return "transient"; }
+  // The start of shear: the drive switches from compression to shear at I, the disks get the
+  // affine velocity profile.
+  void begin(Sim& sim) override {
+    const Scene& sc = c_.sc;
+    RunState& s = sim.state();
+    const double I = sc.drive.inertial_number;
+    if constexpr (walls) {
+      s.wall_drag = 0;
+      sim.drive().inertial_number = I;
+      const double H = s.wall_top_y - s.wall_bottom_y;
+      s.wall_V = I * H;
+      s.gammadot = I;
+      for (int a = 0; a < s.n_free; ++a) s.vx[a] += -0.5 * s.wall_V + s.wall_V * (s.y[a] - s.wall_bottom_y) / H;
+      c_.info.L_x = s.L_x;
+      c_.info.L_y = H;
+    } else {
+      sim.drive().control = sc.drive.control == Control::volume ? LeesEdwards::BoxControl::fixed
+                                                                : LeesEdwards::BoxControl::barostat_y;
+      s.gammadot = I;
+      for (int a = 0; a < s.n_free; ++a) s.vx[a] += I * (s.y[a] - 0.5 * s.L_y);
+      c_.info.L_x = s.L_x;
+      c_.info.L_y = s.L_y;
+    }
+    s.strain = 0;
+    c_.timers0 = sim.timers();
+    c_.rebuilds0 = s.rebuilds;
+    c_.t_shear = clock_type::now();
+    t0_ = clock_type::now();
+  }
+  std::int64_t plain_steps_before_event(std::int64_t steps) const override { return steps_ - steps; }
+  std::int64_t event(Sim&, std::int64_t) override {
+    done_ = true;
+    return 0;
+  }
+  bool done() const override { return done_; }
+  void after_chunk(const Sim& sim, std::int64_t k) override {
+    if (k % 2000 == 0) c_.report("transient", sim.state().strain, c_.sc.run.strain_transient, k, seconds_since(t0_));
+  }
+  void end(Sim& sim, std::int64_t steps) override {
+    c_.report("transient", sim.state().strain, c_.sc.run.strain_transient, steps, seconds_since(t0_));
+    c_.info.steps_transient = steps;
+  }
+  void serialize(Archive& ar) override {
+    ar.value(done_);
+    serialize_clock(ar, t0_);
+  }
+
+ private:
+  RunContext<Law, DriveT>& c_;
+  std::int64_t steps_ = 0;  // the phase's length
+  bool done_ = false;
+  clock_type::time_point t0_;
+};
+
+// The measured strain: a sample step every run.sample_every of strain, observed by the
+// recorder, run.strain_measure / run.sample_every samples.
+template <class Law, class DriveT>
+class MeasurePhase final : public Phase<Simulation<Law, DriveT>> {
+  using Sim = Simulation<Law, DriveT>;
+
+ public:
+  explicit MeasurePhase(RunContext<Law, DriveT>& c) : c_(c) {
+    const Scene& sc = c_.sc;
+    const double I = sc.drive.inertial_number;
+    per_ = std::max<std::int64_t>(1, std::llround(sc.run.sample_every / (I * c_.dt)));
+    n_samples_ = std::max<std::int64_t>(1, std::llround(sc.run.strain_measure / sc.run.sample_every));
+    target_ = static_cast<double>(per_ * n_samples_) * I * c_.dt;
+    cs_.want_sliding_velocity = sc.measure.sliding_velocity;
+    cs_.want_noise = sc.measure.noise;
+    cs_.want_pdf = sc.measure.pdf_x && Law::has_tangential_history;
+    cs_.mu_p = c_.mu_p;
+    cs_.pdf = &c_.rec.pdf;
+  }
+  const char* name() const override { return "measure"; }
+  void begin(Sim& sim) override {
+    const RunState& s = sim.state();
+    strain0_ = s.strain;
+    time0_ = s.time;
+    t0_ = clock_type::now();
+  }
+  // per − 1 plain steps, then the sample step
+  std::int64_t plain_steps_before_event(std::int64_t steps) const override { return (per_ - 1) - steps % per_; }
+  std::int64_t event(Sim& sim, std::int64_t steps) override {
+    const RunState& s = sim.state();
+    cs_.reset();
+    sim.template step<true>(&cs_);
+    const auto tm = clock_type::now();
+    const int block = static_cast<int>(k_ * c_.rec.blocks / n_samples_);
+    c_.rec.record(s, sim.drive(), cs_, s.strain - strain0_, s.time - time0_, block);
+    c_.seconds_measure += seconds_since(tm);
+    ++k_;
+    if (k_ % 20 == 0) c_.report("measure", s.strain - strain0_, target_, steps + 1, seconds_since(t0_));
+    return 1;
+  }
+  bool done() const override { return k_ >= n_samples_; }
+  void end(Sim& sim, std::int64_t steps) override {
+    c_.guard();
+    c_.report("measure", sim.state().strain - strain0_, target_, steps, seconds_since(t0_));
+    c_.info.steps_measure = steps;
+    c_.info.wall_time_measure_seconds = seconds_since(t0_);
+  }
+  void serialize(Archive& ar) override {
+    ar.value(k_);
+    ar.value(strain0_);
+    ar.value(time0_);
+    serialize_clock(ar, t0_);
+  }
+
+ private:
+  RunContext<Law, DriveT>& c_;
+  std::int64_t per_ = 1, n_samples_ = 1;  // steps per sample (the last one sampled), samples
+  std::int64_t k_ = 0;                    // samples taken
+  ContactSample cs_;
+  double strain0_ = 0, time0_ = 0, target_ = 0;
+  clock_type::time_point t0_;
+};
+
+template <class Law, class DriveT>
+RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const CheckpointControl& ckpt, RunState& s) {
   constexpr bool walls = std::is_same_v<DriveT, RoughWalls>;
   s = RunState{};
   double free_area = 0, wall_half_area = 0;
@@ -378,11 +655,8 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
   // 3.5–4.7·10⁷ particle-steps/s, docs/performance.md); serially it is neutral to +10 %.
   constexpr int sort_every_rebuilds = 10;
   sim.set_sort_every(sort_every_rebuilds);
-  sim.initialize();
+  const int sim_n_total = s.n_total();
 
-  auto report = [&](const char* phase, double strain, double target, std::int64_t steps, double secs) {
-    if (progress) progress(Progress{phase, strain, target, steps, secs});
-  };
   constexpr int guard_every = 100;
   // NaN / overlap guard of the step, plus (walls) no free disk may leave the gap.
   auto guard = [&] {
@@ -397,131 +671,59 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
     }
   };
 
-  // ---- preparation: compression to the target pressure (or φ) ----
-  {
-    const auto t0 = clock_type::now();
-    const std::int64_t window = std::max<std::int64_t>(200, std::llround(20 * small.t_c / dt));
-    const double tol = sc.prepare.tolerance;
-    std::int64_t steps = 0;
-    bool done = false;
-    report("prepare", 0, sc.prepare.max_time, 0, 0);
-    while (!done) {
-      double acc_a = 0, acc_b = 0;
-      auto accumulate = [&] {
-        if constexpr (walls) {
-          double fb = 0;
-          for (int a = s.n_free; a < s.n_free + s.n_bottom; ++a) fb -= s.fy[a];
-          acc_a += s.wall_top_fy / s.L_x;
-          acc_b += fb / s.L_x;
-        } else {
-          acc_a += 0.5 * (s.sigma_xx_last + s.sigma_yy_last);
-        }
-      };
-      for (std::int64_t k = 0; k < window;) {  // in runs up to the next guard, as below
-        const std::int64_t chunk = std::min<std::int64_t>(guard_every - steps % guard_every, window - k);
-        sim.advance(chunk, accumulate);
-        k += chunk;
-        steps += chunk;
-        if (steps % guard_every == 0) guard();
-      }
-      if constexpr (walls) {
-        done = std::abs(acc_a / window - 1) < tol && std::abs(acc_b / window - 1) < tol;
-      } else if (sc.drive.control == Control::volume) {
-        done = std::abs(free_area / (s.L_x * s.L_y) / sc.drive.phi - 1) < 1e-12;
-      } else {
-        done = std::abs(acc_a / window - 1) < tol;
-      }
-      const double t = static_cast<double>(steps) * dt;
-      report("prepare", t, sc.prepare.max_time, steps, seconds_since(t0));
-      if (!done && t > sc.prepare.max_time)
-        throw NumericalError(fmt::format(
-            "preparation did not reach the target {} within prepare.max_time = {:g} (reached {:.4g}); "
-            "raise prepare.max_time or prepare.tolerance",
-            walls ? "wall force p L_x" : (sc.drive.control == Control::volume ? "packing fraction" : "pressure"),
-            sc.prepare.max_time,
-            !walls && sc.drive.control == Control::volume ? free_area / (s.L_x * s.L_y) : acc_a / window));
-    }
-    info.steps_prepare = steps;
-  }
-
-  // ---- start of shear ----
+  // ---- the protocol: prepare, transient, measure ----
   const double I = sc.drive.inertial_number;
-  if constexpr (walls) {
-    s.wall_drag = 0;
-    sim.drive().inertial_number = I;
-    const double H = s.wall_top_y - s.wall_bottom_y;
-    s.wall_V = I * H;
-    s.gammadot = I;
-    for (int a = 0; a < s.n_free; ++a) s.vx[a] += -0.5 * s.wall_V + s.wall_V * (s.y[a] - s.wall_bottom_y) / H;
-    info.L_x = s.L_x;
-    info.L_y = H;
-  } else {
-    sim.drive().control = sc.drive.control == Control::volume ? LeesEdwards::BoxControl::fixed
-                                                              : LeesEdwards::BoxControl::barostat_y;
-    s.gammadot = I;
-    for (int a = 0; a < s.n_free; ++a) s.vx[a] += I * (s.y[a] - 0.5 * s.L_y);
-    info.L_x = s.L_x;
-    info.L_y = s.L_y;
-  }
-  s.strain = 0;
-  const StepTimers timers0 = sim.timers();
-  const std::int64_t rebuilds0 = s.rebuilds;
-  const auto t_shear = clock_type::now();
-
-  // ---- transient ----
-  {
-    const std::int64_t steps = static_cast<std::int64_t>(std::ceil(sc.run.strain_transient / (I * dt)));
-    const auto t0 = clock_type::now();
-    // in runs of plain steps up to the next guard (one parallel region each with threads)
-    for (std::int64_t k = 0; k < steps;) {
-      const std::int64_t chunk = std::min<std::int64_t>(guard_every - k % guard_every, steps - k);
-      sim.advance(chunk);
-      k += chunk;
-      if (k % guard_every == 0) guard();
-      if (k % 2000 == 0) report("transient", s.strain, sc.run.strain_transient, k, seconds_since(t0));
-    }
-    report("transient", s.strain, sc.run.strain_transient, steps, seconds_since(t0));
-    info.steps_transient = steps;
-  }
-
-  // ---- measurement ----
   Recorder rec(sc, walls, Law::has_tangential_history, law.k_n, free_area, wall_half_area);
-  double seconds_measure = 0;
-  {
-    const std::int64_t per = std::max<std::int64_t>(1, std::llround(sc.run.sample_every / (I * dt)));
-    const std::int64_t n_samples = std::max<std::int64_t>(1, std::llround(sc.run.strain_measure / sc.run.sample_every));
-    ContactSample cs;
-    cs.want_sliding_velocity = sc.measure.sliding_velocity;
-    cs.want_noise = sc.measure.noise;
-    cs.want_pdf = sc.measure.pdf_x && Law::has_tangential_history;
-    cs.mu_p = law.mu_p;
-    cs.pdf = &rec.pdf;
-    const double strain0 = s.strain, time0 = s.time;
-    const double measure_target = static_cast<double>(per * n_samples) * I * dt;
-    const auto t0 = clock_type::now();
-    std::int64_t steps = 0;
-    for (std::int64_t k = 0; k < n_samples; ++k) {
-      for (std::int64_t left = per - 1; left > 0;) {
-        const std::int64_t chunk = std::min<std::int64_t>(guard_every - steps % guard_every, left);
-        sim.advance(chunk);
-        steps += chunk;
-        left -= chunk;
-        if (steps % guard_every == 0) guard();
-      }
-      cs.reset();
-      sim.template step<true>(&cs);
-      if (++steps % guard_every == 0) guard();
-      const auto tm = clock_type::now();
-      const int block = static_cast<int>(k * rec.blocks / n_samples);
-      rec.record(s, sim.drive(), cs, s.strain - strain0, s.time - time0, block);
-      seconds_measure += seconds_since(tm);
-      if ((k + 1) % 20 == 0) report("measure", s.strain - strain0, measure_target, steps, seconds_since(t0));
-    }
-    guard();
-    report("measure", s.strain - strain0, measure_target, steps, seconds_since(t0));
-    info.steps_measure = steps;
-    info.wall_time_measure_seconds = seconds_since(t0);
+  RunContext<Law, DriveT> ctx(sc, progress, info, rec, guard);
+  ctx.dt = dt;
+  ctx.t_c = small.t_c;
+  ctx.free_area = free_area;
+  ctx.mu_p = law.mu_p;
+  PhaseList<Simulation<Law, DriveT>> phases;
+  phases.push_back(std::make_unique<PreparePhase<Law, DriveT>>(ctx));
+  phases.push_back(std::make_unique<TransientPhase<Law, DriveT>>(ctx));
+  phases.push_back(std::make_unique<MeasurePhase<Law, DriveT>>(ctx));
+  Cursor cursor;
+
+  // A checkpoint: exactly {RunState, drive state, protocol cursor, phase members, the run's
+  // counters, observer accumulators} (run/checkpoint.hpp), in this order.
+  static_assert(std::is_trivially_copyable_v<DriveT>, "a drive's state is saved as its bytes");
+  auto serialize_run = [&](Archive& ar) {
+    serialize(ar, s);
+    ar.tag(0x44524956);  // "DRIV"
+    ar.value(sim.drive());
+    ar.tag(0x43555253);  // "CURS"
+    ar.value(cursor);
+    if (ar.loading() && cursor.phase >= phases.size()) throw CheckpointError("checkpoint's protocol cursor is past the end");
+    for (auto& p : phases) p->serialize(ar);
+    ctx.serialize(ar, sim.timers());
+    rec.serialize(ar);
+    ar.tag(0x454e4421);  // "END!"
+    if (ar.loading() && !ar.at_end()) throw CheckpointError("checkpoint has trailing bytes");
+  };
+  if (ckpt.resume) {
+    Archive ar = Archive::reader(*ckpt.resume);
+    serialize_run(ar);  // the state at the checkpoint: forces, list and springs included
+    if (s.n_total() != sim_n_total)
+      throw CheckpointError("checkpoint's particle count does not match the scene's");
+  } else {
+    sim.initialize();
   }
+  auto boundary = [&] {
+    if (!ckpt.due || !ckpt.due()) return;
+    Archive ar = Archive::writer();
+    serialize_run(ar);
+    ckpt.save(ar.bytes());
+    if (ckpt.stop && ckpt.stop())
+      throw RunInterrupted(fmt::format("stopped in phase {} at step {} (strain {:.4g})", phases[cursor.phase]->name(),
+                                       s.step, s.strain));
+  };
+  run_protocol(sim, phases, cursor, guard_every, guard, boundary);
+  const StepTimers& timers0 = ctx.timers0;
+  const std::int64_t rebuilds0 = ctx.rebuilds0;
+  const auto t_shear = ctx.t_shear;
+  const double seconds_measure = ctx.seconds_measure;
+
   sim.restore_order();  // disks back at their original indices (spatial re-sorting)
   info.wall_time_seconds = seconds_since(t_shear);
   const std::int64_t shear_steps = info.steps_transient + info.steps_measure;
@@ -636,27 +838,36 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, RunState& 
 }
 
 template <class DriveT>
-RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, RunState& s) {
+RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, RunState& s) {
   const bool friction = sc.contact.mu_p > 0;
   const bool damped = sc.contact.restitution < 1;
-  if (friction && damped) return run_impl<FrictionalDamped, DriveT>(sc, cb, s);
-  if (friction) return run_impl<FrictionalElastic, DriveT>(sc, cb, s);
-  if (damped) return run_impl<FrictionlessDamped, DriveT>(sc, cb, s);
-  return run_impl<FrictionlessElastic, DriveT>(sc, cb, s);
+  if (friction && damped) return run_impl<FrictionalDamped, DriveT>(sc, cb, ck, s);
+  if (friction) return run_impl<FrictionalElastic, DriveT>(sc, cb, ck, s);
+  if (damped) return run_impl<FrictionlessDamped, DriveT>(sc, cb, ck, s);
+  return run_impl<FrictionlessElastic, DriveT>(sc, cb, ck, s);
 }
 
 }  // namespace
 
 // The instantiated combinations: {frictional, frictionless} × {damped, elastic} × {walls, lees-edwards}.
-RunOutput run_shear(const Scene& sc, const ProgressCallback& cb, RunState& s) {
+RunOutput run_shear(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, RunState& s) {
   validate_scene(sc);
-  if (sc.drive.mode == DriveMode::walls) return dispatch_law<RoughWalls>(sc, cb, s);
-  return dispatch_law<LeesEdwards>(sc, cb, s);
+  if (sc.drive.mode == DriveMode::walls) return dispatch_law<RoughWalls>(sc, cb, ck, s);
+  return dispatch_law<LeesEdwards>(sc, cb, ck, s);
+}
+
+RunOutput run_shear(const Scene& sc, const ProgressCallback& cb, RunState& s) {
+  return run_shear(sc, cb, CheckpointControl{}, s);
+}
+
+RunOutput run_shear(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck) {
+  RunState s;
+  return run_shear(sc, cb, ck, s);
 }
 
 RunOutput run_shear(const Scene& sc, const ProgressCallback& cb) {
   RunState s;
-  return run_shear(sc, cb, s);
+  return run_shear(sc, cb, CheckpointControl{}, s);
 }
 
 }  // namespace gouge::dem

@@ -1,0 +1,136 @@
+// Checkpoint and resume inside the library (run/checkpoint.hpp): a run stopped at checkpoint
+// boundaries spread over its phases (preparation, transient, measurement) and resumed from
+// the saved bytes each time gives the uninterrupted run's output and final state to the bit. Bytes that do not fit are refused. The
+// end-to-end tests on real processes (signals, SIGKILL, files) are tests/system/cli_checkpoint.cpp.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <string>
+
+#include "gouge/dem/run/checkpoint.hpp"
+#include "gouge/dem/shear.hpp"
+#include "gouge/dem/shear_state.hpp"
+
+using namespace gouge::dem;
+
+namespace {
+
+Scene tiny(DriveMode mode) {
+  Scene sc;
+  sc.particles.n = 64;
+  sc.particles.seed = 5;
+  sc.contact.delta = 1e-2;
+  sc.drive.mode = mode;
+  sc.drive.inertial_number = 0.05;
+  sc.run.strain_transient = 0.1;
+  sc.run.strain_measure = 0.2;
+  sc.run.sample_every = 0.02;
+  sc.measure.pdf_x = true;
+  sc.measure.profile = true;
+  return sc;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void check_same_output(const RunOutput& a, const RunOutput& b) {
+  REQUIRE(a.timeseries.size() == b.timeseries.size());
+  for (std::size_t k = 0; k < a.timeseries.size(); ++k) {
+    INFO(a.timeseries[k].name);
+    REQUIRE(a.timeseries[k].values.size() == b.timeseries[k].values.size());
+    for (std::size_t q = 0; q < a.timeseries[k].values.size(); ++q)
+      CHECK(same_bits(a.timeseries[k].values[q], b.timeseries[k].values[q]));
+  }
+  REQUIRE(a.summary.size() == b.summary.size());
+  for (std::size_t k = 0; k < a.summary.size(); ++k) {
+    INFO(a.summary[k].name);
+    CHECK(same_bits(a.summary[k].value.mean, b.summary[k].value.mean));
+    CHECK(same_bits(a.summary[k].value.error(), b.summary[k].value.error()));
+  }
+  CHECK(a.pdf.counts == b.pdf.counts);
+  CHECK(a.pdf.total == b.pdf.total);
+  CHECK(a.profile.samples == b.profile.samples);
+  REQUIRE(a.profile.vx.size() == b.profile.vx.size());
+  for (std::size_t k = 0; k < a.profile.vx.size(); ++k) CHECK(same_bits(a.profile.vx[k], b.profile.vx[k]));
+  CHECK(a.info.steps_prepare == b.info.steps_prepare);
+  CHECK(a.info.steps_transient == b.info.steps_transient);
+  CHECK(a.info.steps_measure == b.info.steps_measure);
+  CHECK(a.info.neighbor_rebuilds == b.info.neighbor_rebuilds);
+  CHECK(same_bits(a.info.L_y, b.info.L_y));
+}
+
+// Runs `sc`, stopping at checkpoint boundaries number stops[0], stops[1], … (counted from the
+// start of each resumed piece) and resuming from the saved bytes each time.
+RunOutput run_with_stops(const Scene& sc, const std::vector<int>& stops, RunState& final_state, int& stopped) {
+  std::string bytes;
+  stopped = 0;
+  for (std::size_t piece = 0;; ++piece) {
+    int polls = 0;
+    const int stop_at = piece < stops.size() ? stops[piece] : -1;
+    CheckpointControl ck;
+    ck.due = [&] { return ++polls == stop_at; };
+    ck.save = [&](const std::string& b) { bytes = b; };
+    ck.stop = [] { return true; };
+    const std::string resume = bytes;
+    if (piece > 0) ck.resume = &resume;
+    try {
+      return run_shear(sc, {}, ck, final_state);
+    } catch (const RunInterrupted&) {
+      ++stopped;
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a run stopped and resumed from its checkpoints gives the same bits", "[system]") {
+  for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls}) {
+    const Scene sc = tiny(mode);
+    RunState ref_state;
+    const RunOutput ref = run_shear(sc, {}, ref_state);
+    // the run's checkpoint boundaries (one per chunk of ≤ 100 steps and per event), counted
+    CheckpointControl count;
+    int boundaries = 0;
+    count.due = [&] { ++boundaries; return false; };
+    run_shear(sc, {}, count);
+    REQUIRE(boundaries > 40);
+    // stopped at 10 %, 35 %, 60 % and 85 % of them (preparation to measurement), resumed each time
+    const int q = boundaries / 4;
+    const std::vector<int> stops = {boundaries / 10, q, q, q};
+    RunState st;
+    int stopped = 0;
+    const RunOutput out = run_with_stops(sc, stops, st, stopped);
+    INFO("mode " << (mode == DriveMode::walls ? "walls" : "lees-edwards"));
+    CHECK(stopped == 4);
+    check_same_output(ref, out);
+    REQUIRE(st.x.size() == ref_state.x.size());
+    for (std::size_t a = 0; a < st.x.size(); ++a) {
+      CHECK(same_bits(st.x[a], ref_state.x[a]));
+      CHECK(same_bits(st.vx[a], ref_state.vx[a]));
+      CHECK(same_bits(st.omega[a], ref_state.omega[a]));
+    }
+    CHECK(st.pairs.xi == ref_state.pairs.xi);
+  }
+}
+
+TEST_CASE("checkpoint bytes that do not fit the scene are refused", "[system]") {
+  const Scene sc = tiny(DriveMode::lees_edwards);
+  std::string bytes;
+  CheckpointControl ck;
+  int polls = 0;
+  ck.due = [&] { return ++polls == 5; };
+  ck.save = [&](const std::string& b) { bytes = b; };
+  ck.stop = [] { return true; };
+  CHECK_THROWS_AS(run_shear(sc, {}, ck), RunInterrupted);
+  REQUIRE(!bytes.empty());
+  CheckpointControl resume;
+  const std::string truncated = bytes.substr(0, bytes.size() / 2);
+  resume.resume = &truncated;
+  CHECK_THROWS_AS(run_shear(sc, {}, resume), CheckpointError);
+  const std::string longer = bytes + "x";
+  resume.resume = &longer;
+  CHECK_THROWS_AS(run_shear(sc, {}, resume), CheckpointError);
+  Scene other = sc;
+  other.particles.n = 70;  // another particle count
+  resume.resume = &bytes;
+  CHECK_THROWS_AS(run_shear(other, {}, resume), CheckpointError);
+}
