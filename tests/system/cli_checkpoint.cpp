@@ -260,7 +260,12 @@ TEST_CASE("runs killed with SIGKILL at random moments resume to bit-identical fi
 TEST_CASE("signals stop a run with a checkpoint and damaged or foreign checkpoints are never used silently",
           "[system]") {
   using Catch::Matchers::Contains;
-  const fs::path scene = write_scene("sig.toml", le_scene);
+  // 50x the kill test's measured strain: a run of ~3 s on an idle core, long enough that the
+  // signals below arrive while it runs (the 0.4-strain scene ends in ~70 ms, before its first
+  // checkpoint, on an idle machine)
+  std::string long_scene = le_scene;
+  long_scene.replace(long_scene.find("strain_measure = 0.4"), 20, "strain_measure = 20");
+  const fs::path scene = write_scene("sig.toml", long_scene.c_str());
   const fs::path ref = scratch() / "sig-ref.h5";
   REQUIRE(run_to_end(shear_args(scene, ref, "0"), scratch() / "sig-ref.log").status == 0);
   const fs::path out = scratch() / "sig.h5";
