@@ -137,9 +137,9 @@ void run_report(const ReportArgs& a) {
   o.L_T_name = a.L_T;
   for (const auto& w : a.windows) {
     auto [q, win] = parse_window("--window", w);
-    static const std::vector<std::string> known{"chi", "L_T", "R", "delta_f", "theta_s", "chi_c"};
+    static const std::vector<std::string> known{"chi", "L_T", "R", "chi_lhat", "L_T_lhat", "R_lhat", "delta_f", "theta_s", "chi_c"};
     if (std::find(known.begin(), known.end(), q) == known.end())
-      throw ConfigError("--window", w, "a quantity among chi, L_T, R, delta_f, theta_s, chi_c");
+      throw ConfigError("--window", w, "a quantity among chi, L_T, R, chi_lhat, L_T_lhat, R_lhat, delta_f, theta_s, chi_c");
     o.windows[q] = win;
   }
   const fits::SweepTable table = fits::read_sweep(a.dir);
@@ -177,7 +177,7 @@ void register_fit(CLI::App& app) {
   rep->add_option("--collapse-bootstrap", ra->collapse_bootstrap, "bootstrap resamples of the collapses (0: off)")->capture_default_str();
   rep->add_option("--seed", ra->seed, "seed of the bootstraps (GSL mt19937)")->capture_default_str();
   rep->add_option("--theta-s", ra->theta_s, "theta_s of the first theory column (paper: -1/3)")->capture_default_str();
-  rep->add_option("--window", ra->windows, "QUANTITY=LO:HI overrides an automatic window (chi, L_T, R, delta_f, theta_s, chi_c); repeatable");
+  rep->add_option("--window", ra->windows, "QUANTITY=LO:HI overrides an automatic window (chi, L_T, R in s; chi_lhat, L_T_lhat, R_lhat in I/Delta^lambda_hat; delta_f, theta_s, chi_c); repeatable");
   rep->add_option("--L-T", ra->L_T, "which sliding-velocity dataset is the paper's L_T: L_T_rms or L_T_mean")->capture_default_str();
   rep->add_flag("--no-plots", ra->no_plots, "do not call Python for the PNG plots");
   rep->add_option("--python", ra->python, "Python interpreter with matplotlib")->capture_default_str();

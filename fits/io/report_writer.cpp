@@ -61,22 +61,22 @@ json row_json(const ComparisonRow& r) {
           {"z_theory_default", opt(r.z_theory_default)}, {"z_theory_measured", opt(r.z_theory_measured)},
           {"z_paper", opt(r.z_paper)}, {"n_points", r.n_points},
           {"window", r.window ? json{{"lo", num(r.window->x_min)}, {"hi", num(r.window->x_max)}} : json(nullptr)},
-          {"note", r.note}};
+          {"in_summary", r.in_summary}, {"note", r.note}};
 }
 
 std::string csv(const Report& rep) {
   std::string s = "family,symbol,quantity,theory_theta_default,theory_theta_measured,theory_theta_measured_error,paper,"
                   "value,error,ci95_lo,ci95_hi,bootstrap_lo,bootstrap_hi,z_theory_default,z_theory_measured,z_paper,"
-                  "n_points,window_lo,window_hi,method,note\n";
+                  "n_points,window_lo,window_hi,method,note,in_summary\n";
   for (const auto& r : rep.rows) {
     auto m = [&](double v) { return r.measured ? csv_num(v) : std::string(); };
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.family), r.symbol,
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.family), r.symbol,
                      csv_text(r.quantity), csv_num(r.theory_default), csv_num(r.theory_measured),
                      csv_num(r.theory_measured_error), csv_num(r.paper), m(r.value), m(r.error), m(r.ci.lo), m(r.ci.hi),
                      r.ci_bootstrap ? csv_num(r.ci_bootstrap->lo) : "", r.ci_bootstrap ? csv_num(r.ci_bootstrap->hi) : "",
                      csv_num(r.z_theory_default), csv_num(r.z_theory_measured), csv_num(r.z_paper), r.n_points,
                      r.window ? csv_num(r.window->x_min) : "", r.window ? csv_num(r.window->x_max) : "", csv_text(r.method),
-                     csv_text(r.note));
+                     csv_text(r.note), r.in_summary ? 1 : 0);
   }
   return s;
 }
@@ -109,6 +109,11 @@ json plots_json(const Report& rep) {
   return {{"figures", figs}};
 }
 
+const char* const summary_rule =
+    "Exponents of chi, L_T and R: the summary uses the fit against I/Delta^lambda_hat (symbol ..._lhat; lambda_hat the "
+    "quantity's measured collapse exponent, its uncertainty carried by a bootstrap over runs that repeats the collapse) "
+    "where it was measured, else the fit against s = I/Delta^(1/4). Both are in the comparison table.";
+
 json report_json(const Report& rep, const ReportOutput& out) {
   json j;
   j["generator"] = fmt::format("gouge {} ({})", gouge::version, gouge::git_describe);
@@ -125,6 +130,7 @@ json report_json(const Report& rep, const ReportOutput& out) {
   }
   j["family_free_keys"] = json::array();
   for (const auto& k : family_free_keys()) j["family_free_keys"].push_back({{"key", k.key}, {"why", k.why}});
+  j["summary_rule"] = summary_rule;
   j["comparisons"] = json::array();
   for (const auto& r : rep.rows) j["comparisons"].push_back(row_json(r));
   j["hysteresis"] = json::array();
@@ -171,6 +177,18 @@ std::string markdown(const Report& rep, const ReportOutput& out) {
                      *rep.theta_s_measured, rep.theta_s_error.value_or(0.0));
   else
     s << "θ_s was not measured (no P(x) data); the column \"theory (θ̂_s)\" is empty.\n\n";
+
+  s << "## Summary\n\n" << summary_rule << "\n\n"
+       "| family | quantity | ours ± 1σ | theory θ_s=−1/3 | z | theory θ̂_s | z(θ̂_s) | paper | z paper |\n"
+       "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rep.rows) {
+    if (!r.in_summary || !r.measured) continue;
+    const std::string thm = r.theory_measured ? fmt::format("{:.4f} ± {:.4f}", *r.theory_measured, r.theory_measured_error.value_or(0.0)) : "–";
+    s << fmt::format("| {} | {} (`{}`) | {:.4f} ± {:.4f} | {} | {} | {} | {} | {} | {} |\n", md(r.family), md(r.quantity), r.symbol,
+                     r.value, r.error, f3(r.theory_default, "{:.4f}"), f3(r.z_theory_default, "{:+.2f}"), thm,
+                     f3(r.z_theory_measured, "{:+.2f}"), f3(r.paper, "{:.4f}"), f3(r.z_paper, "{:+.2f}"));
+  }
+  s << "\nRows not measured are in the full table below with the reason.\n\n";
 
   s << "## Families\n\n"
        "Runs are pooled only when every scene key that changes the physics is equal (docs/fits.md). "

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "gouge/fits/collapse_power_law.hpp"
 #include "gouge/fits/pdf_x.hpp"
 #include "gouge/support/error.hpp"
 #include "gouge/theory/exponents.hpp"
@@ -29,7 +30,9 @@ std::string slug(const std::string& s) {
 }
 
 // Theory value of an exponent symbol at θ_s; nullopt when the theory predicts none.
-std::optional<double> theory_value(const std::string& symbol, double theta_s) {
+std::optional<double> theory_value(std::string symbol, double theta_s) {
+  // an exponent on the measured collapse (…_lhat) has the same theory value as against s
+  if (symbol.size() > 5 && symbol.compare(symbol.size() - 5, 5, "_lhat") == 0) symbol.resize(symbol.size() - 5);
   if (symbol.rfind("lambda_", 0) == 0) return 0.25;  // I/Δ^{1/4} (Eq. 4), whatever θ_s
   if (symbol == "theta_s") return theta_s;            // an input of the theory (from P(x)), not a prediction
   if (!(theta_s > -1 && theta_s < 0)) return std::nullopt;
@@ -314,6 +317,53 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       rep.rows.push_back(row);
     }
 
+    // Exponents on the measured collapse: against I/Δ^λ̂ with λ̂ of the same quantity.
+    std::map<std::string, CollapsePowerLaw> on_collapse;
+    for (const auto& q : qs) {
+      const std::string qn = q.name == o.L_T_name ? std::string("L_T") : q.name;
+      ComparisonRow row = make_row(fam, q.symbol + "_lhat",
+                                   fmt::format("exponent of {} vs I/Delta^lambda_hat, lambda_hat = lambda_{} measured", qn,
+                                               qn == "L_T" ? "LT" : qn),
+                                   "weighted power law in ln(I/Delta^lambda_hat), automatic window; bootstrap over runs "
+                                   "repeating the collapse");
+      if (o.windows.count(qn + "_lhat")) row.method = "weighted power law in ln(I/Delta^lambda_hat), given window; bootstrap over runs repeating the collapse";
+      row.paper = q.paper;
+      row.paper_source = q.paper_source;
+      auto c = collapses.find(q.name);
+      if (q.needs_friction && !frictional) {
+        row.note = "frictionless (μ_p = 0): no sliding contacts";
+      } else if (c == collapses.end()) {
+        row.note = "not measured: no collapse exponent lambda for this quantity";
+      } else {
+        try {
+          const CollapsePowerLaw f = fit_power_law_on_collapse(delta_curves(runs, q.name), c->second, o.collapse, pl_options(qn + "_lhat"));
+          on_collapse[q.name] = f;
+          row.measured = true;
+          row.value = f.fit.exponent;
+          row.error = f.error();
+          const double z = interval_quantile(o.power_law.confidence, 0, false);
+          row.ci = f.ci_bootstrap ? *f.ci_bootstrap : Interval{row.value - z * row.error, row.value + z * row.error};
+          row.ci_bootstrap = f.ci_bootstrap;
+          row.n_points = f.fit.n_points;
+          row.window = f.fit.window;
+          row.note = fmt::format("lambda_hat = {:.4f} ± {:.4f}; fit error at lambda_hat {:.4f}; propagated with de/dlambda = {:.3g}: {:.4f}; "
+                                 "bootstrap over runs with the collapse: {:.4f} ({} resamples); the larger is used",
+                                 f.lambda, f.sigma_lambda, f.fit.exponent_error, f.de_dlambda, f.error_propagated,
+                                 f.error_bootstrap, f.bootstrap_used);
+          if (!f.fit.note.empty()) row.note += "; " + f.fit.note;
+          if (!f.note.empty()) row.note += "; " + f.note;
+        } catch (const std::exception& e) {
+          row.note = fmt::format("not measured: {}", e.what());
+        }
+      }
+      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err);
+      // The summary uses the exponent on the measured collapse when it was measured, else the
+      // one against s = I/Δ^{1/4}.
+      for (auto& other : rep.rows)
+        if (other.family == fam && other.symbol == q.symbol) (row.measured ? other : row).in_summary = false;
+      rep.rows.push_back(row);
+    }
+
     // β from P(x).
     std::optional<BetaEstimate> beta;
     if (th.est) {
@@ -453,6 +503,32 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
                    series_by_delta(runs, name, false)};
       rep.plots.push_back(raw);
     };
+    auto add_vs_u = [&](const std::string& name, const std::string& ylabel) {
+      auto it = on_collapse.find(name);
+      if (it == on_collapse.end()) return;
+      const CollapsePowerLaw f = it->second;
+      std::map<std::pair<double, double>, PlotSeries> by;
+      for (const RunRecord* r : runs) {
+        const Points one = quantity_points({r}, name, false, nullptr);
+        if (one.size() == 0) continue;
+        auto& sr = by[series_key(*r)];
+        sr.label = series_label(*r, "Δ = {:.2g}");
+        sr.x.push_back(r->inertial_number() / std::pow(r->delta(), f.lambda));
+        sr.y.push_back(one.y[0]);
+        sr.yerr.push_back(one.sigma[0]);
+      }
+      PlotSpec spec{fmt::format("{}_vs_collapse_{}.png", slug(name), fs),
+                    fmt::format("{} vs I/Delta^{:.3f} (measured collapse), {}", ylabel, f.lambda, fam),
+                    fmt::format("I / Delta^{:.3f}", f.lambda), ylabel, true, true, {}};
+      for (auto& [k, sr] : by) spec.series.push_back(std::move(sr));
+      const PowerLawFit pf = f.fit;
+      spec.series.push_back(line_of(fmt::format("fit: exponent {:.3f} ± {:.3f}", pf.exponent, f.error()), pf.window.x_min,
+                                    pf.window.x_max, [pf](double x) { return pf.predict(x); }));
+      rep.plots.push_back(spec);
+    };
+    if (frictional) add_vs_u("chi", "chi");
+    if (frictional) add_vs_u(o.L_T_name, "L_T");
+    add_vs_u("R", "R proxy");
     if (frictional) add_vs_s("chi", "chi", "C_chi", "alpha_chi");
     if (frictional) add_vs_s(o.L_T_name, "L_T", "C_L", "minus_alpha_LT");
     add_vs_s("R", "R proxy", "C_R", "gamma_R");

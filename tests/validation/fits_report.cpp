@@ -63,6 +63,11 @@ TEST_CASE("analysis of a planted sweep recovers the planted exponents", "[valida
   within3(row(rep, "N=1000", "lambda_chi"), 0.25);
   within3(row(rep, "N=1000", "lambda_LT"), 0.25);
   within3(row(rep, "N=1000", "lambda_R"), 0.25);
+  // on the measured collapse (λ̂ ≈ 1/4 here) the same exponents, λ̂'s uncertainty included
+  within3(row(rep, "N=1000", "minus_alpha_LT_lhat"), -t.alpha);
+  within3(row(rep, "N=1000", "gamma_R_lhat"), t.gamma);
+  CHECK(row(rep, "N=1000", "gamma_R_lhat").in_summary);
+  CHECK_FALSE(row(rep, "N=1000", "gamma_R").in_summary);
   within3(row(rep, "N=1000", "theta_s"), t.theta);
   within3(row(rep, "N=1000", "beta_departure"), t.beta);
   // β from the collapse: the plateau of P x^{−θ} is estimated 0.04 %–1 % low, more so at large

@@ -1,8 +1,9 @@
 #pragma once
 // A whole sweep analysed: runs grouped into families (family.hpp: every scene key that changes
-// the physics and is not swept separates them); in
-// each family the exponents of χ, L_T, R against s = I/Δ^{1/4} (Eqs. 9–11), the collapse
-// exponent λ of χ, L_T, R against I/Δ^λ, θ_s and β from P(x) (Eq. 12, Fig. 4), the SI χ fit
+// the physics and is not swept separates them); in each family the exponents of χ, L_T, R
+// against s = I/Δ^{1/4} (Eqs. 9–11), the collapse exponent λ̂ of χ, L_T, R against I/Δ^λ,
+// the same exponents against I/Δ^λ̂ (collapse_power_law.hpp), θ_s and β from P(x) (Eq. 12,
+// Fig. 4), the SI χ fit
 // form (Eq. A.1), the theory's prefactors; per (family, Δ) the hysteresis depth (Fig. 1b,c);
 // across N, χ_c(N) (SI Fig. A.4). Every number is set beside the theory's prediction
 // (theory/exponents.hpp with θ_s = −1/3 and with the measured θ_s) and the paper's value,
@@ -26,7 +27,9 @@ namespace gouge::fits {
 struct AnalysisOptions {
   double theta_s_default = -1.0 / 3.0;       // the paper's θ_s, used for the first theory column
   PowerLawOptions power_law;                 // bootstrap count, seed, automatic-window rules
-  std::map<std::string, Window> windows;     // overrides by quantity: "chi", "L_T", "R", "delta_f", "theta_s", "chi_c"
+  // overrides by quantity: "chi", "L_T", "R" (in s), "chi_lhat", "L_T_lhat", "R_lhat" (in
+  // I/Δ^λ̂), "delta_f", "theta_s", "chi_c"
+  std::map<std::string, Window> windows;
   CollapseOptions collapse;                  // λ search for χ, L_T, R
   CollapseOptions collapse_beta = [] { CollapseOptions c; c.lambda_min = 0; c.lambda_max = 2; return c; }();
   std::string L_T_name = "L_T_rms";          // which /summary dataset is the paper's L_T
@@ -48,6 +51,10 @@ struct ComparisonRow {
   Interval ci;                    // 95 % (error propagation, or bootstrap for collapses)
   std::optional<Interval> ci_bootstrap;
   std::optional<double> z_theory_default, z_theory_measured, z_paper;  // distances in σ
+  // False for the version of an exponent the summary does not use: of alpha_chi /
+  // alpha_chi_lhat (and L_T, R alike) the summary takes the one on the measured collapse
+  // (…_lhat) when it was measured, else the one against s.
+  bool in_summary = true;
   std::size_t n_points = 0;
   std::optional<Window> window;
   std::string note;
