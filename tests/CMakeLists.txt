@@ -34,3 +34,15 @@ foreach(module dem theory fits cli)
   catch_discover_tests(${target} TEST_PREFIX "${module}: "
                        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" SKIP_RETURN_CODE 77)
 endforeach()
+
+# Tests that need matplotlib are hidden from discovery (Catch tag [.png]); each module runs
+# them through this wrapper, which reports SKIP to ctest (exit 77) when matplotlib is missing
+# instead of passing silently.
+foreach(module fits cli)
+  if(TARGET gouge_tests_${module})
+    add_test(NAME "${module}: PNG plots (needs matplotlib)"
+             COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1 || { echo 'SKIP: matplotlib is not installed for /usr/bin/python3'; exit 77; }; exec \"$0\" '[png]'"
+                     $<TARGET_FILE:gouge_tests_${module}>)
+    set_tests_properties("${module}: PNG plots (needs matplotlib)" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
+endforeach()

@@ -156,6 +156,12 @@ json report_json(const Report& rep, const ReportOutput& out) {
                                {"n_points", p.c.n_points}});
   j["runs_used"] = json::array();
   for (const RunRecord* r : rep.runs) j["runs_used"].push_back(r->path.filename().string());
+  // Per run the values every fit used: the effective I and Δ and s = I/Δ^{1/4}.
+  j["run_table"] = json::array();
+  for (const auto& f : rep.families)
+    for (const RunRecord* r : f.runs)
+      j["run_table"].push_back({{"file", r->path.filename().string()}, {"family", f.label}, {"schema_version", r->schema_version},
+                                {"I", num(r->inertial_number())}, {"Delta", num(r->delta())}, {"s", num(r->s())}});
   j["runs_skipped"] = json::array();
   for (const auto& s : rep.skipped) j["runs_skipped"].push_back({{"file", s.path.filename().string()}, {"reason", s.reason}});
   j["points_left_out"] = json::array();

@@ -54,11 +54,10 @@ TEST_CASE("gouge report writes report.md, CSV, JSON and lists skipped files", "[
   fs::remove_all(out);
 }
 
-TEST_CASE("gouge report draws PNGs when matplotlib is there", "[system]") {
-  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
-    WARN("matplotlib not installed: PNG drawing not tested");
-    return;
-  }
+// Hidden from test discovery ([.png]): tests/CMakeLists.txt runs it through a wrapper that
+// reports SKIP to ctest when matplotlib is missing. Here matplotlib must be present.
+TEST_CASE("gouge report draws PNGs when matplotlib is there", "[system][.png]") {
+  REQUIRE(std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0);
   const fs::path out = planted::temp_path("gouge_cli_fits_report_png");
   fs::remove_all(out);
   const Result r = run_gouge(fmt::format("report {} --out {} --bootstrap 50 --collapse-bootstrap 10", planted_sweep().string(), out.string()));

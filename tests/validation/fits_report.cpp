@@ -110,7 +110,7 @@ TEST_CASE("analysis of a planted sweep recovers the planted exponents", "[valida
   fs::remove_all(dir);
 }
 
-TEST_CASE("the report folder holds report.md, CSV and JSON, with or without plots", "[validation]") {
+TEST_CASE("the report folder holds report.md, CSV and JSON without plots", "[validation]") {
   const fs::path dir = planted::temp_path("gouge_fits_report_sweep");
   const fs::path out = planted::temp_path("gouge_fits_report_out");
   fs::remove_all(dir);
@@ -120,7 +120,7 @@ TEST_CASE("the report folder holds report.md, CSV and JSON, with or without plot
   const SweepTable table = read_sweep(dir);
   const Report rep = analyze_sweep(table, quick());
 
-  SECTION("without Python the report is still written and says plots were skipped") {
+  {  // without Python the report is still written and says plots were skipped
     PlotOptions po;
     po.python = "/nonexistent/python3";
     const ReportOutput o = write_report(rep, out, po);
@@ -141,16 +141,25 @@ TEST_CASE("the report folder holds report.md, CSV and JSON, with or without plot
     std::getline(csv, header);
     CHECK_THAT(header, Catch::Contains("theory_theta_default") && Catch::Contains("z_paper"));
   }
-  SECTION("with matplotlib the PNGs are drawn") {
-    if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
-      WARN("matplotlib not installed here: plot drawing not tested");
-      return;
-    }
-    const ReportOutput o = write_report(rep, out, PlotOptions{});
-    INFO(o.plots_message);
-    CHECK(o.plots_made);
-    for (const auto& p : rep.plots) CHECK(fs::file_size(out / p.file) > 1000);
-  }
+  fs::remove_all(dir);
+  fs::remove_all(out);
+}
+
+// Hidden from test discovery ([.png]): tests/CMakeLists.txt runs it through a wrapper that
+// reports SKIP to ctest when matplotlib is missing. Here matplotlib must be present.
+TEST_CASE("with matplotlib the report's PNGs are drawn", "[validation][.png]") {
+  REQUIRE(std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0);
+  const fs::path dir = planted::temp_path("gouge_fits_report_png_sweep");
+  const fs::path out = planted::temp_path("gouge_fits_report_png_out");
+  fs::remove_all(dir);
+  fs::remove_all(out);
+  planted::write_planted_sweep(dir, 52, {}, 1e7);
+  const SweepTable table = read_sweep(dir);
+  const Report rep = analyze_sweep(table, quick());
+  const ReportOutput o = write_report(rep, out, PlotOptions{});
+  INFO(o.plots_message);
+  CHECK(o.plots_made);
+  for (const auto& p : rep.plots) CHECK(fs::file_size(out / p.file) > 1000);
   fs::remove_all(dir);
   fs::remove_all(out);
 }
