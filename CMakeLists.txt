@@ -15,10 +15,28 @@ endif()
 option(GOUGE_NATIVE "Compile for this host's CPU (-march=native); binaries are not portable" ON)
 option(GOUGE_OPENMP "Enable OpenMP threads inside one run (--threads)" ON)
 option(GOUGE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks in bench/" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything gouge compiles (libraries,
+# CLI, tests): any finding aborts the test that hit it. See docs/testing.md for the command.
+option(GOUGE_SANITIZE "Build with -fsanitize=address,undefined (tests abort on any finding)" OFF)
+# libFuzzer targets in fuzz/ (clang only; docs/testing.md). The corpus replay tests in fuzz/
+# are built in every build, fuzzing or not.
+option(GOUGE_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(GOUGE_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(GOUGE_SANITIZE OR GOUGE_FUZZ)
+  # -fno-sanitize-recover: a UBSan finding fails the test instead of printing and going on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GOUGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GOUGE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -82,6 +100,7 @@ if(GOUGE_PYTHON)
 endif()
 add_subdirectory(paper-figures)
 add_subdirectory(notebooks)
+add_subdirectory(fuzz)
 if(GOUGE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -22,6 +22,7 @@
 #include "gouge/dem/io/run_writer.hpp"
 #include "gouge/dem/io/scene_toml.hpp"
 #include "gouge/dem/run/checkpoint.hpp"
+#include "gouge/dem/run_plan.hpp"
 #include "gouge/dem/shear.hpp"
 #include "gouge/support/error.hpp"
 
@@ -74,6 +75,15 @@ std::string format_seconds(double s) {
   if (!(s >= 0) || s > 1e7) return "--";
   const long t = static_cast<long>(s + 0.5);
   return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60) : fmt::format("{}m{:02}s", t / 60, t % 60);
+}
+
+// "45 s", "12 min", "3.2 h", "4.1 days", "7.3 years": the pre-run estimate, any size.
+std::string format_duration(double s) {
+  if (s < 60) return fmt::format("{:.2g} s", s);
+  if (s < 3600) return fmt::format("{:.0f} min", s / 60);
+  if (s < 86400) return fmt::format("{:.2g} h", s / 3600);
+  if (s < 86400 * 365.25) return fmt::format("{:.2g} days", s / 86400);
+  return fmt::format("{:.2g} years", s / (86400 * 365.25));
 }
 
 class ProgressPrinter {
@@ -137,6 +147,15 @@ void run(const ShearArgs& args) {
   for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
   const dem::Scene scene = dem::io::load_scene(args.scene, args.set);
   check_writable(args.out);
+  const dem::RunPlan plan = dem::plan_run(scene);  // refuses what cannot run, before any output
+  if (!args.quiet)
+    fmt::print(stderr,
+               "gouge shear: {} disks, dt = {:.3g} = {:g} t_c; shear {} steps (transient {}, measure {} = {} "
+               "samples x {}), preparation up to {}; estimated {} of CPU time for the shear at {:.2g} "
+               "particle-steps/s (one core)\n",
+               scene.particles.n, plan.dt, scene.run.dt_over_tc, plan.steps_transient + plan.steps_measure,
+               plan.steps_transient, plan.steps_measure, plan.samples, plan.steps_per_sample, plan.steps_prepare_max,
+               format_duration(plan.estimated_seconds()), dem::reference_particle_steps_per_second);
   namespace fs = std::filesystem;
   const std::string ckpt_path = dem::io::checkpoint_path(args.out);
   const std::string scene_toml = dem::io::to_toml(scene);
@@ -193,7 +212,8 @@ void run(const ShearArgs& args) {
     if (const dem::Estimate* e = find_summary(out, name))
       line += fmt::format("  {} = {:.4g} ± {:.2g}", name, e->mean, e->error());
   }
-  line += fmt::format("  ({:.3g} particle-steps/s)", out.info.particle_steps_per_second);
+  if (out.info.particle_steps_per_second > 0)  // a run too short for the clock has no rate
+    line += fmt::format("  ({:.3g} particle-steps/s)", out.info.particle_steps_per_second);
   fmt::print("{}\n", line);
 }
 

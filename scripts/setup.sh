@@ -4,6 +4,7 @@
 #   scripts/setup.sh            build, test, figure and sweep dependencies (what CI needs:
 #                               the figure and notebook tests run in ctest)
 #   scripts/setup.sh --figures  the same (kept as an alias)
+#   scripts/setup.sh --fuzz     also clang and libFuzzer for the fuzz targets (docs/testing.md)
 set -euo pipefail
 
 packages=(cmake g++ make pkg-config
@@ -13,8 +14,10 @@ packages=(cmake g++ make pkg-config
           pybind11-dev python3-dev python3-pytest
           python3-h5py python3-matplotlib python3-numpy python3-scipy python3-yaml
           jupyter-nbconvert python3-nbclient python3-ipykernel snakemake)
-if [[ $# -gt 0 && "${1:-}" != "--figures" ]]; then
-  echo "usage: scripts/setup.sh [--figures]" >&2
+if [[ "${1:-}" == "--fuzz" ]]; then
+  packages+=(clang libclang-rt-14-dev)
+elif [[ $# -gt 0 && "${1:-}" != "--figures" ]]; then
+  echo "usage: scripts/setup.sh [--figures | --fuzz]" >&2
   exit 2
 fi
 

@@ -165,10 +165,6 @@ const std::vector<Key>& key_table() {
         "Verlet-list skin [D̄]");
     add("run", "threads", int_key([](Scene& s) -> int& { return s.run.threads; }, 1, 256),
         "OpenMP threads of the step, used from 2000 free disks up (smaller runs are serial); output bit-identical for any count");
-    add("run", "integrator",
-        choice<IntegratorKind>([](Scene& s) -> IntegratorKind& { return s.run.integrator; },
-                               {{"velocity-verlet", IntegratorKind::velocity_verlet}}),
-        "time integrator");
     // [measure]
     auto flag = [&add](std::string name, std::function<bool&(Scene&)> ref, std::string meaning) {
       add("measure", std::move(name), BoolKey{std::move(ref)}, std::move(meaning));

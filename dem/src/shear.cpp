@@ -26,6 +26,7 @@
 #include "gouge/dem/prepare/placement.hpp"
 #include "gouge/dem/run/checkpoint.hpp"
 #include "gouge/dem/run/protocol.hpp"
+#include "gouge/dem/run_plan.hpp"
 #include "gouge/dem/shear.hpp"
 #include "gouge/dem/shear_state.hpp"
 #include "gouge/support/error.hpp"
@@ -44,6 +45,7 @@ void validate_scene(const Scene& sc) {
     throw ConfigError("run.dt_over_tc", sc.run.dt_over_tc,
                       fmt::format("(0, {:.3g}]: 0.2·min(1, sqrt(0.5/contact.kt_over_kn)) (tangential-spring "
                                   "stability)", dt_max));
+  (void)plan_run(sc);  // step counts that cannot run, samples shorter than a step
 #if !defined(GOUGE_HAVE_OPENMP)
   if (sc.run.threads != 1) throw ConfigError("run.threads", sc.run.threads, "1 (this build has no OpenMP)");
 #endif
@@ -658,17 +660,12 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
   const int sim_n_total = s.n_total();
 
   constexpr int guard_every = 100;
-  // NaN / overlap guard of the step, plus (walls) no free disk may leave the gap.
+  // NaN / overlap guard of the step, plus (walls) no free disk may leave the gap and the top
+  // wall may not fly off (gap beyond twice the placement's, the loosest state of a run).
+  const double max_gap = 2 * (s.wall_top_y - s.wall_bottom_y);
   auto guard = [&] {
+    if constexpr (walls) check_walls(s, max_gap);  // first: a wall gone NaN makes every disk NaN
     sim.check_guard();
-    if constexpr (walls) {
-      for (int a = 0; a < s.n_free; ++a)
-        if (!(s.y[a] > s.wall_bottom_y && s.y[a] < s.wall_top_y))
-          throw NumericalError(fmt::format("step {}: particle {} left the gap between the walls (y = {}, walls at "
-                                           "{} and {}); dt or Δ too large?",
-                                           s.step, s.id.empty() ? a : s.id[a], s.y[a], s.wall_bottom_y,
-                                           s.wall_top_y));
-    }
   };
 
   // ---- the protocol: prepare, transient, measure ----
@@ -852,8 +849,15 @@ RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, const Checkp
 // The instantiated combinations: {frictional, frictionless} × {damped, elastic} × {walls, lees-edwards}.
 RunOutput run_shear(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, RunState& s) {
   validate_scene(sc);
-  if (sc.drive.mode == DriveMode::walls) return dispatch_law<RoughWalls>(sc, cb, ck, s);
-  return dispatch_law<LeesEdwards>(sc, cb, ck, s);
+  RunOutput out;
+  try {
+    out = sc.drive.mode == DriveMode::walls ? dispatch_law<RoughWalls>(sc, cb, ck, s)
+                                            : dispatch_law<LeesEdwards>(sc, cb, ck, s);
+  } catch (const DivergenceError& e) {
+    throw DivergenceError(e.cause(), e.step(), e.detail() + "; " + divergence_remedy(e.cause(), sc));
+  }
+  require_measured(out);
+  return out;
 }
 
 RunOutput run_shear(const Scene& sc, const ProgressCallback& cb, RunState& s) {

@@ -42,3 +42,15 @@ TEST_CASE("parse_range: bad input names the key", "[unit]") {
     CHECK_THROWS_WITH(parse_range("--I", bad), Catch::Contains("--I"));
   }
 }
+
+TEST_CASE("parse_range: a lin range across the whole double range stays finite", "[unit]") {
+  // Found by fuzz/parameter_range: hi − lo overflowed to inf and the middle point was inf.
+  const auto v = parse_range("V", "-1e308:1e308:3");
+  REQUIRE(v.size() == 3);
+  CHECK(v[0] == -1e308);
+  CHECK(v[1] == 0.0);
+  CHECK(v[2] == 1e308);
+  const auto w = parse_range("V", "-1.7e308:1.7e308:101lin");
+  for (double x : w) CHECK(std::isfinite(x));
+  for (std::size_t k = 1; k < w.size(); ++k) CHECK(w[k] > w[k - 1]);
+}

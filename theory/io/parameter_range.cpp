@@ -63,7 +63,10 @@ std::vector<double> parse_range(const std::string& key, const std::string& text)
   std::vector<double> out(static_cast<std::size_t>(n));
   for (long k = 0; k < n; ++k) {
     const double f = n == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(n - 1);
-    out[k] = log_spacing ? std::exp(std::log(lo) + f * (std::log(hi) - std::log(lo))) : lo + f * (hi - lo);
+    // hi − lo overflows for ends of opposite sign near ±DBL_MAX (found by fuzz/parameter_range):
+    // then the weighted form, which cannot overflow; otherwise the usual one (same bits as before).
+    const double lin = std::isfinite(hi - lo) ? lo + f * (hi - lo) : (1 - f) * lo + f * hi;
+    out[k] = log_spacing ? std::exp(std::log(lo) + f * (std::log(hi) - std::log(lo))) : lin;
   }
   // Ends exactly as typed (no exp/log round-off at the endpoints).
   out.front() = lo;

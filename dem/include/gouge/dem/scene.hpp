@@ -11,7 +11,6 @@ namespace gouge::dem {
 enum class Polydispersity { bidisperse, uniform };
 enum class DriveMode { walls, lees_edwards };
 enum class Control { pressure, volume };  // Lees–Edwards: barostat on L_y, or fixed φ
-enum class IntegratorKind { velocity_verlet };
 
 struct ParticlesConfig {
   int n = 500;                     // number of free disks (walls not counted)
@@ -50,7 +49,6 @@ struct RunConfig {
   double sample_every = 0.01;      // strain between samples
   double skin = 0.1;               // Verlet-list skin [D̄] (fastest of 0.1–0.3 here, docs/performance.md)
   int threads = 1;                 // OpenMP threads inside the run
-  IntegratorKind integrator = IntegratorKind::velocity_verlet;
 };
 
 struct MeasureConfig {

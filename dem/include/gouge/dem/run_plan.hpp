@@ -1,0 +1,53 @@
+#pragma once
+// What a scene will cost before it runs: the time step, the step counts of each phase and a
+// run-time estimate, and the refusal of scenes whose keys are each in range but cannot be run
+// together (a step count beyond any machine, a sample interval shorter than one step, more
+// samples than memory). Same formulas as the run itself (dem/src/shear.cpp); a test checks
+// that the counts agree with a real run's RunInfo. Times in D̄ sqrt(ρ/p).
+#include <cstdint>
+#include <string>
+
+#include "gouge/dem/divergence.hpp"
+#include "gouge/dem/run_output.hpp"
+#include "gouge/dem/scene.hpp"
+
+namespace gouge::dem {
+
+// Beyond 10^15 steps a run takes years at any N (a 500-disk run steps ≈ 6·10⁴ times a
+// second), and step counts stop being exact in the double-valued time.
+inline constexpr double max_run_steps = 1e15;
+// Samples are held in memory (≈ 25 series of doubles each): 10^7 samples ≈ 2 GB.
+inline constexpr double max_run_samples = 1e7;
+// One core of the reference machine (Zen 5 EPYC): scenes/default.toml sheared 2.2·10⁸
+// particle-steps in 7.3 s of CPU time, and `gouge bench` gave 2.8–3.8·10⁷ at N = 1000
+// (README). Only for the estimate printed before a run; the progress line measures its own.
+inline constexpr double reference_particle_steps_per_second = 3e7;
+
+struct RunPlan {
+  double t_c = 0;                         // binary contact time of two small disks
+  double dt = 0;                          // run.dt_over_tc · t_c
+  double strain_per_step = 0;             // I·dt
+  std::int64_t steps_prepare_max = 0;     // preparation ends by prepare.max_time at the latest
+  std::int64_t steps_transient = 0;
+  std::int64_t steps_per_sample = 0;
+  std::int64_t samples = 0;
+  std::int64_t steps_measure = 0;         // steps_per_sample · samples
+  double particle_steps = 0;              // n · (steps_transient + steps_measure), shear only
+  // CPU seconds of the shear at reference_particle_steps_per_second (one core).
+  double estimated_seconds() const { return particle_steps / reference_particle_steps_per_second; }
+};
+
+// Throws ConfigError naming the keys involved when the scene cannot be run (see above).
+// Expects a scene whose keys are each in range (io::validate).
+RunPlan plan_run(const Scene& scene);
+
+// What to change after a run of `scene` diverged with `cause`: a suggested run.dt_over_tc
+// (half the scene's, or below the top wall's own stability limit) and the other keys.
+std::string divergence_remedy(DivergenceCause cause, const Scene& scene);
+
+// After the run: throws NumericalError when it measured nothing a summary could stand on
+// (no measured steps or strain, a non-finite or non-positive I, a non-finite μ), so no
+// summary is printed or written from it.
+void require_measured(const RunOutput& out);
+
+}  // namespace gouge::dem

@@ -1,0 +1,115 @@
+// plan_run: step counts and refusals of scenes that cannot run (see run_plan.hpp).
+#include "gouge/dem/run_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/prepare/placement.hpp"
+#include "gouge/support/error.hpp"
+
+namespace gouge::dem {
+
+RunPlan plan_run(const Scene& sc) {
+  RunPlan plan;
+  const std::vector<double> d = disk_diameters(sc.particles.n, sc.particles.size_ratio, sc.particles.polydispersity);
+  const double d_small = *std::min_element(d.begin(), d.end());
+  const double m_small = std::numbers::pi * d_small * d_small / 4;
+  plan.t_c = normal_contact_parameters(sc.contact.delta, sc.contact.restitution, m_small, m_small).t_c;
+  plan.dt = sc.run.dt_over_tc * plan.t_c;
+  const double I = sc.drive.inertial_number;
+  plan.strain_per_step = I * plan.dt;
+
+  // Counts as doubles first: a cast of an out-of-range double to an integer is undefined.
+  const auto too_many = [&](const char* keys, const char* what, double steps) {
+    throw ConfigError(keys, fmt::format("{} needs {:.3g} steps of dt = {:.3g} (strain {:.3g} per step at "
+                                        "drive.inertial_number = {:g}); at most {:g} steps can run",
+                                        what, steps, plan.dt, plan.strain_per_step, I, max_run_steps));
+  };
+  // up to prepare.max_time, in windows of 20 t_c (at least one window)
+  const double prepare = std::max(sc.prepare.max_time / plan.dt, 20 / sc.run.dt_over_tc);
+  if (!(prepare <= max_run_steps))
+    too_many("prepare.max_time, contact.delta, run.dt_over_tc", "the preparation (up to prepare.max_time)", prepare);
+  const double transient = std::ceil(sc.run.strain_transient / plan.strain_per_step);
+  if (!(transient <= max_run_steps))
+    too_many("run.strain_transient, drive.inertial_number, contact.delta, run.dt_over_tc", "the transient", transient);
+  const double per_exact = sc.run.sample_every / plan.strain_per_step;
+  if (!(per_exact >= 1))
+    throw ConfigError("run.sample_every", sc.run.sample_every,
+                      fmt::format(">= the strain of one step, drive.inertial_number·dt = {:.3g} (dt = {:.3g} from "
+                                  "contact.delta and run.dt_over_tc)",
+                                  plan.strain_per_step, plan.dt));
+  const double samples = std::max(1.0, std::round(sc.run.strain_measure / sc.run.sample_every));
+  if (!(samples <= max_run_samples))
+    throw ConfigError("run.strain_measure, run.sample_every", fmt::format("{:g}/{:g}", sc.run.strain_measure,
+                                                                          sc.run.sample_every),
+                      fmt::format("at most {:g} samples (they are held in memory)", max_run_samples));
+  if (!(per_exact <= max_run_steps))
+    too_many("run.sample_every, drive.inertial_number, contact.delta, run.dt_over_tc", "one sample interval", per_exact);
+  const double per = std::max(1.0, std::round(per_exact));
+  if (!(per * samples <= max_run_steps))
+    too_many("run.strain_measure, drive.inertial_number, contact.delta, run.dt_over_tc", "the measurement",
+             per * samples);
+  if (!(transient + per * samples <= max_run_steps))
+    too_many("run.strain_transient, run.strain_measure, drive.inertial_number", "the shear", transient + per * samples);
+
+  plan.steps_prepare_max = static_cast<std::int64_t>(std::ceil(prepare));
+  plan.steps_transient = static_cast<std::int64_t>(transient);
+  plan.steps_per_sample = static_cast<std::int64_t>(per);
+  plan.samples = static_cast<std::int64_t>(samples);
+  plan.steps_measure = plan.steps_per_sample * plan.samples;
+  plan.particle_steps = double(sc.particles.n) * double(plan.steps_transient + plan.steps_measure);
+  return plan;
+}
+
+void require_measured(const RunOutput& out) {
+  const Series* strain = out.find("strain");
+  const double measured = strain && !strain->values.empty() ? strain->values.back() : 0.0;
+  if (out.info.steps_measure <= 0 || !(measured > 0) || !std::isfinite(measured))
+    throw NumericalError(fmt::format("the run measured nothing ({} measured steps, measured strain {:g}); no summary",
+                                     out.info.steps_measure, measured));
+  for (const auto& e : out.summary) {
+    if (e.name == "I" && !(e.value.mean > 0 && std::isfinite(e.value.mean)))
+      throw NumericalError(fmt::format(
+          "the bulk did not flow: I = {:g} (velocity profile slope over the central half); the layer slipped at "
+          "the walls or the measured strain is too short; no summary",
+          e.value.mean));
+    if (e.name == "mu" && !std::isfinite(e.value.mean))
+      throw NumericalError(fmt::format("mu = {:g} over the measured strain (no contacts or a blown-up state); "
+                                       "no summary", e.value.mean));
+  }
+}
+
+namespace {
+double wall_stable_dt_over_tc(double wall_mass) {
+  // The top wall, mass M = w Σ m_top, on its n_top disks' springs k_n: ω² = n_top k_n/M =
+  // k_n/(w m̄). Velocity Verlet is stable for ω dt < 2, and t_c ≈ π sqrt(m_small/(2 k_n)), so
+  // dt/t_c < (2/π) sqrt(2 w m̄/m_small) ≥ (2/π) sqrt(2 w); half of that bound, for margin.
+  return std::sqrt(2 * wall_mass) / std::numbers::pi;
+}
+}  // namespace
+
+std::string divergence_remedy(DivergenceCause cause, const Scene& sc) {
+  const double x = sc.run.dt_over_tc, half = x / 2;
+  switch (cause) {
+    case DivergenceCause::non_finite:
+      return fmt::format("dt is too large for the stiffness: retry with run.dt_over_tc = {:.2g} (was {:g})", half, x);
+    case DivergenceCause::overlap:
+    case DivergenceCause::left_gap:
+      return fmt::format("retry with run.dt_over_tc = {:.2g} (was {:g}); if it persists the contacts are too soft "
+                         "for the flow: lower contact.delta (was {:g}) or drive.inertial_number (was {:g})",
+                         half, x, sc.contact.delta, sc.drive.inertial_number);
+    case DivergenceCause::wall_flew_off: {
+      const double wall = wall_stable_dt_over_tc(sc.drive.wall_mass);
+      return fmt::format("the top wall (drive.wall_mass = {:g}) is stable for dt/t_c below about {:.2g}: retry with "
+                         "run.dt_over_tc = {:.2g} (was {:g}) or a heavier drive.wall_mass",
+                         sc.drive.wall_mass, wall, std::min(half, wall), x);
+    }
+  }
+  return "";
+}
+
+}  // namespace gouge::dem
