@@ -12,6 +12,8 @@
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+// Optional per-target count of inputs the parser accepted (weak: only targets that define it).
+extern long fuzz_accepted_inputs __attribute__((weak));
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
@@ -38,6 +40,15 @@ int main(int argc, char** argv) {
     const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   }
-  std::printf("replay: %zu inputs, no failure\n", files.size());
+  std::printf("replay: %zu inputs, no failure", files.size());
+  if (&fuzz_accepted_inputs != nullptr) {
+    std::printf(", %ld accepted\n", fuzz_accepted_inputs);
+    if (fuzz_accepted_inputs == 0) {
+      std::fprintf(stderr, "replay: the parser accepted none of the inputs\n");
+      return 1;
+    }
+  } else {
+    std::printf("\n");
+  }
   return 0;
 }

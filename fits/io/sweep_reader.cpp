@@ -24,9 +24,7 @@ void read_root_attributes(const H5::H5File& file, RunRecord& rec) {
     const H5T_class_t cls = a.getTypeClass();
     if (a.getSpace().getSimpleExtentNpoints() != 1) continue;
     if (cls == H5T_STRING) {
-      std::string v;
-      a.read(a.getStrType(), v);
-      rec.strings[name] = v;
+      rec.strings[name] = h5::read_string(a);
     } else if (cls == H5T_INTEGER || cls == H5T_FLOAT) {
       double v = 0;
       a.read(H5::PredType::NATIVE_DOUBLE, &v);

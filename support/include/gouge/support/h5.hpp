@@ -46,12 +46,30 @@ inline void set_attr(H5::H5Object& obj, const std::string& name, bool value) {
 
 inline bool has_attr(const H5::H5Object& obj, const std::string& name) { return obj.attrExists(name); }
 
+// One string attribute's value, fixed or variable length. The C++ API's read of a variable-
+// length string calls strlen() on the stored pointer, which a hostile file may hold as NULL
+// (a segfault, found by fuzz/sweep_reader): read it through the C API and check. A string
+// attribute of more than one element is refused (H5Aread would write one pointer per element).
+inline std::string read_string(const H5::Attribute& a) {
+  const std::string name = a.getName();
+  if (a.getSpace().getSimpleExtentNpoints() != 1)
+    throw IoError("HDF5 string attribute '" + name + "' is not a single string");
+  const H5::StrType type = a.getStrType();
+  if (!type.isVariableStr()) {
+    std::string out;
+    a.read(type, out);
+    return out;
+  }
+  char* p = nullptr;
+  if (H5Aread(a.getId(), type.getId(), &p) < 0) throw IoError("cannot read HDF5 string attribute '" + name + "'");
+  std::string out = p != nullptr ? std::string(p) : std::string();
+  if (p != nullptr) H5free_memory(p);
+  return out;
+}
+
 inline std::string get_attr_string(const H5::H5Object& obj, const std::string& name) {
   if (!obj.attrExists(name)) throw IoError("missing HDF5 attribute '" + name + "'");
-  H5::Attribute a = obj.openAttribute(name);
-  std::string out;
-  a.read(a.getStrType(), out);
-  return out;
+  return read_string(obj.openAttribute(name));
 }
 inline double get_attr_double(const H5::H5Object& obj, const std::string& name) {
   if (!obj.attrExists(name)) throw IoError("missing HDF5 attribute '" + name + "'");
