@@ -539,7 +539,8 @@ void register_mu(CLI::App* theory) {
                                                 "Delta_mu_hyst_defined", "Delta_mu_hyst", "mu_static",
                                                 "mu_start",        "mu_stop",      "mu_rest",
                                                 "hysteresis_width", "has_start_jump", "I_start",
-                                                "drops_to_creep",  "I_drop"};
+                                                "drops_to_creep",  "I_drop",       "g_negative",
+                                                "I_g_negative"};
         cols.insert(cols.end(), pcols.begin(), pcols.end());
         th::io::Table t(*extrema ? "extrema" : "flow_curve", cols);
         std::map<std::vector<double>, bool> seen;
@@ -585,7 +586,9 @@ void register_mu(CLI::App* theory) {
                                   flag(f.has_start_jump),
                                   f.I_start,
                                   flag(f.drops_to_creep),
-                                  f.I_drop};
+                                  f.I_drop,
+                                  flag(f.g_negative),
+                                  f.I_g_negative};
           row.insert(row.end(), v.begin(), v.end());
           t.add_row(row);
         });
@@ -668,12 +671,12 @@ void register_loop(CLI::App* theory) {
                 "reached_fast",    "left_fast",          "mu_flow",           "mu_rest",
                 "started",         "stopped",            "I_peak",            "predicted_mu_static",
                 "predicted_mu_start", "predicted_mu_stop", "predicted_mu_rest", "predicted_width",
-                "steps"};
+                "g_negative",         "steps"};
       } else {
         if (const std::string swept = g->first_swept(); !swept.empty())
           throw ConfigError(swept, "a loop trace needs single parameter values; use --summary for sweeps");
         cols = *events ? std::vector<std::string>{"event", "cycle", "t", "mu_app"}
-                       : std::vector<std::string>{"t", "mu_app", "I", "flowing"};
+                       : std::vector<std::string>{"t", "mu_app", "I", "flowing", "g_negative"};
       }
       cols.insert(cols.end(), pcols.begin(), pcols.end());
       th::io::Table t(*summary ? "loop_summary" : (*events ? "loop_events" : "loop"), cols);
@@ -697,7 +700,7 @@ void register_loop(CLI::App* theory) {
                                   flag(r.reached_fast),          flag(r.left_fast), r.mu_flow, r.mu_rest,
                                   flag(r.started),               flag(r.stopped),   r.I_peak,  f.mu_static,
                                   f.mu_start,                    f.mu_stop,         f.mu_rest, f.hysteresis_width,
-                                  static_cast<double>(r.steps)};
+                                  flag(r.g_negative || f.g_negative), static_cast<double>(r.steps)};
           row.insert(row.end(), v.begin(), v.end());
           t.add_row(row);
           return;
@@ -710,7 +713,7 @@ void register_loop(CLI::App* theory) {
           }
         } else {
           for (const th::LoopSample& smp : r.samples) {
-            std::vector<double> row{smp.t, smp.mu_app, smp.I, smp.flowing ? 1.0 : 0.0};
+            std::vector<double> row{smp.t, smp.mu_app, smp.I, smp.flowing ? 1.0 : 0.0, smp.g_negative ? 1.0 : 0.0};
             row.insert(row.end(), v.begin(), v.end());
             t.add_row(row);
           }
@@ -732,6 +735,7 @@ void register_loop(CLI::App* theory) {
                          {"predicted_mu_stop", f.mu_stop},
                          {"predicted_mu_rest", f.mu_rest},
                          {"predicted_width", f.hysteresis_width},
+                         {"g_negative", flag(r.g_negative || f.g_negative)},
                          {"steps", static_cast<double>(r.steps)}};
       });
       provenance(t, *summary ? "loop --summary" : (*events ? "loop --events" : "loop"), *g, *s);

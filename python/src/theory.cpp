@@ -622,7 +622,9 @@ py::dict flow_curve(const py::args& args, const py::kwargs& kwargs) {
       {"has_start_jump", [](const FF& f) { return flag(f.has_start_jump); }, Kind::boolean},
       {"I_start", [](const FF& f) { return f.I_start; }},
       {"drops_to_creep", [](const FF& f) { return flag(f.drops_to_creep); }, Kind::boolean},
-      {"I_drop", [](const FF& f) { return f.I_drop; }}};
+      {"I_drop", [](const FF& f) { return f.I_drop; }},
+      {"g_negative", [](const FF& f) { return flag(f.g_negative); }, Kind::boolean},
+      {"I_g_negative", [](const FF& f) { return f.I_g_negative; }}};
   return Broadcast(a.inputs).map(a.select(cols), [&](const double* in) { return th::analyze_flow_curve(law.make(in), fo); });
 }
 
@@ -718,6 +720,7 @@ const std::vector<Column<LP>>& loop_summary_columns() {
       {"predicted_mu_stop", [](const LP& p) { return p.f.mu_stop; }},
       {"predicted_mu_rest", [](const LP& p) { return p.f.mu_rest; }},
       {"predicted_width", [](const LP& p) { return p.f.hysteresis_width; }},
+      {"g_negative", [](const LP& p) { return flag(p.r.g_negative || p.f.g_negative); }, Kind::boolean},
       {"steps", [](const LP& p) { return double(p.r.steps); }, Kind::integer},
       {"rhs_evaluations", [](const LP& p) { return double(p.r.rhs_evaluations); }, Kind::integer}};
   return cols;
@@ -770,8 +773,9 @@ py::dict loop(const py::kwargs& kwargs) {
   const auto& samples = p.r.samples;
   const std::size_t n = samples.size();
   py::array_t<double> t(n), mu_app(n), I(n);
-  py::array_t<bool> flowing(n);
+  py::array_t<bool> flowing(n), g_negative(n);
   for (std::size_t k = 0; k < n; ++k) {
+    g_negative.mutable_at(k) = samples[k].g_negative;
     t.mutable_at(k) = samples[k].t;
     mu_app.mutable_at(k) = samples[k].mu_app;
     I.mutable_at(k) = samples[k].I;
@@ -781,6 +785,7 @@ py::dict loop(const py::kwargs& kwargs) {
   d["mu_app"] = mu_app;
   d["I"] = I;
   d["flowing"] = flowing;
+  d["g_negative"] = g_negative;
   py::dict events;
   for (const auto& c : event_columns()) {
     std::vector<double> col;
@@ -951,7 +956,8 @@ void bind_theory(py::module_& outer) {
             "dict of arrays: regime, n_extrema (ints); has_creep_maximum, I_barrier, mu_barrier,\n"
             "    has_minimum, I_star, mu_star, mu_I0, Delta_mu_hyst_defined, Delta_mu_hyst, mu_static,\n"
             "    mu_start, mu_stop, mu_rest, hysteresis_width, has_start_jump, I_start, drops_to_creep,\n"
-            "    I_drop (the has_/_defined/drops_ flags are bools)")
+            "    I_drop, g_negative (bool: g < 0 somewhere the analysis looked), I_g_negative (the\n"
+            "    smallest such I) (the has_/_defined/drops_ flags are bools)")
             .c_str());
   m.def("extrema", &extrema,
         doc("Every interior local extremum of the flow curve mu(I) of Eq. 2, per parameter point, as\n"
@@ -969,7 +975,7 @@ void bind_theory(py::module_& outer) {
             "(scalars only; loop_summary and loop_events take arrays). As `gouge theory loop`.\n"
             "Time in D sqrt(rho/p).",
             loop_spec(), loop_options(),
-            "dict: t, mu_app, I, flowing (arrays over the accepted steps, as the CLI's trace), events\n"
+            "dict: t, mu_app, I, flowing, g_negative (arrays over the accepted steps, as the CLI's trace), events\n"
             "    (dict of arrays event, cycle, t, mu_app, and name: 'start', 'stop', 'jump_up',\n"
             "    'jump_down'; as --events), and the loop_summary columns as numpy scalars")
             .c_str());
@@ -979,7 +985,8 @@ void bind_theory(py::module_& outer) {
             loop_spec(), loop_options(),
             "dict of arrays: regime, mu_start, mu_stop, width, reached_fast, left_fast, mu_flow, mu_rest,\n"
             "    started, stopped, I_peak, I_u, predicted_mu_static, predicted_mu_start,\n"
-            "    predicted_mu_stop, predicted_mu_rest, predicted_width, steps, rhs_evaluations")
+            "    predicted_mu_stop, predicted_mu_rest, predicted_width, g_negative (bool: g < 0 on the\n"
+            "    loop or the flow curve), steps, rhs_evaluations")
             .c_str());
   m.def("loop_events", &loop_events,
         doc("The events of the hysteresis loop (see loop) for every parameter point, as\n"

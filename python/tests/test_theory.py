@@ -80,11 +80,17 @@ def test_flow_curve_matches_cli_summary():
     np.testing.assert_array_equal(py["n_extrema"], cli["n_extrema"])
     for flag in ["has_creep_maximum", "has_minimum", "Delta_mu_hyst_defined", "has_start_jump", "drops_to_creep"]:
         np.testing.assert_array_equal(py[flag], cli[flag] == 1, err_msg=flag)
+    # g < 0 (chi > 1/b) is flagged where the analysis reached it, as the CLI does.
+    cli = cli_table("mu", "--summary", "--b", "1,5")
+    py = gouge.theory.flow_curve(b=cli["b"])
+    np.testing.assert_array_equal(py["g_negative"], cli["g_negative"] == 1)
+    assert list(py["g_negative"]) == [False, True]
+    assert_columns(py, cli, ["I_g_negative"])
 
 
 LOOP_SUMMARY_REAL = ["mu_start", "mu_stop", "width", "mu_flow", "mu_rest", "I_peak", "predicted_mu_static",
                      "predicted_mu_start", "predicted_mu_stop", "predicted_mu_rest", "predicted_width"]
-LOOP_SUMMARY_EXACT = ["regime", "reached_fast", "left_fast", "started", "stopped", "steps"]
+LOOP_SUMMARY_EXACT = ["regime", "reached_fast", "left_fast", "started", "stopped", "g_negative", "steps"]
 
 
 def test_loop_trace_and_summary_match_cli():
@@ -92,6 +98,7 @@ def test_loop_trace_and_summary_match_cli():
     py = gouge.theory.loop(rate=1e-3)
     assert_columns(py, cli, ["t", "mu_app", "I"])
     np.testing.assert_array_equal(py["flowing"], cli["flowing"] == 1)
+    np.testing.assert_array_equal(py["g_negative"], cli["g_negative"] == 1)
     # Without noise and with the creep branch of V = 1e-5 (jump_up/jump_down events).
     summary = cli_table("loop", "--summary", "--rate", "1e-3,1e-2", "--chi", "noise", "--V", "0,1e-5")
     ps = gouge.theory.loop_summary(rate=summary["rate"], chi="noise", V=summary["V"])

@@ -5,6 +5,7 @@
 #include "cli_run.hpp"
 
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -32,6 +33,13 @@ std::vector<double> numbers(const std::string& line) {
   std::vector<double> v;
   std::istringstream is(line);
   for (std::string cell; std::getline(is, cell, ',');) v.push_back(std::stod(cell));
+  return v;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> v;
+  std::istringstream is(line);
+  for (std::string cell; std::getline(is, cell, ',');) v.push_back(cell);
   return v;
 }
 
@@ -165,4 +173,57 @@ TEST_CASE("theory CLI: mu flags g < 0 (chi > 1/b) instead of passing it on", "[s
   CHECK(hi[4] == Approx(1 - 5 * hi[2]).epsilon(1e-12));
   CHECK(hi[4] < 0);
   CHECK(hi[5] == 1.0);
+}
+
+TEST_CASE("theory CLI: mu --summary and loop flag g < 0 where the analysis or the loop reached it", "[system]") {
+  // Default b = 1: g < 0 would need chi > 1, which chi_above_1 covers; no flag.
+  const Run quiet = run("theory mu --summary");
+  REQUIRE(quiet.status == 0);
+  const auto ql = lines(quiet.out);
+  REQUIRE(ql.size() == 2);
+  const auto qcols = split_csv(ql[0]);
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(qcols.begin(), qcols.end(), name);
+    REQUIRE(it != qcols.end());
+    return static_cast<std::size_t>(it - qcols.begin());
+  };
+  CHECK(numbers(ql[1])[col("g_negative")] == 0.0);
+  CHECK(numbers(ql[1])[col("I_g_negative")] == 0.0);
+  // b = 5: the scan to I_max = 1 reaches chi > 0.2, g = 1 − 5 chi < 0. The flagged I is one where g < 0.
+  const Run neg = run("theory mu --summary --b 5");
+  REQUIRE(neg.status == 0);
+  const auto row = numbers(lines(neg.out)[1]);
+  CHECK(row[col("g_negative")] == 1.0);
+  const double I_g = row[col("I_g_negative")];
+  REQUIRE(I_g > 0);
+  std::ostringstream at_args;
+  at_args.precision(17);
+  at_args << "theory mu --b 5 --I " << I_g;
+  const Run at = run(at_args.str());
+  REQUIRE(at.status == 0);
+  const auto at_row = numbers(lines(at.out)[1]);
+  CHECK(at_row[4] < 0);     // g
+  CHECK(at_row[5] == 1.0);  // g_negative
+  // The loop: the summary's flag and the trace's per-sample column.
+  const Run ls = run("theory loop --summary --b 5");
+  REQUIRE(ls.status == 0);
+  const auto lcols = split_csv(lines(ls.out)[0]);
+  const auto gi = static_cast<std::size_t>(std::find(lcols.begin(), lcols.end(), "g_negative") - lcols.begin());
+  REQUIRE(gi < lcols.size());
+  CHECK(numbers(lines(ls.out)[1])[gi] == 1.0);
+  const Run lq = run("theory loop --summary");
+  REQUIRE(lq.status == 0);
+  CHECK(numbers(lines(lq.out)[1])[gi] == 0.0);
+  const Run trace = run("theory loop --b 5");
+  REQUIRE(trace.status == 0);
+  const auto tl = lines(trace.out);
+  REQUIRE(tl[0].rfind("t,mu_app,I,flowing,g_negative,", 0) == 0);
+  int flagged = 0, at_rest_flagged = 0;
+  for (std::size_t k = 1; k < tl.size(); ++k) {
+    const auto v = numbers(tl[k]);
+    flagged += v[4] == 1.0;
+    at_rest_flagged += v[4] == 1.0 && v[2] == 0.0;  // at rest chi = chi_c = 0: g = 1
+  }
+  CHECK(flagged > 0);
+  CHECK(at_rest_flagged == 0);
 }

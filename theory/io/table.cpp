@@ -73,6 +73,7 @@ std::string column_description(const std::string& c) {
       {"I_start", "where the jump up at mu_start lands, I > I_star (0 unless has_start_jump)"},
       {"drops_to_creep", "1 if a ramp down drops from I_star onto the creep branch (regime 2, mu_star > mu_static)"},
       {"I_drop", "where that drop lands on the creep branch (0 unless drops_to_creep)"},
+      {"I_g_negative", "smallest I the flow-curve analysis evaluated with g(chi) < 0 (0 unless g_negative)"},
       {"delta_f_below_table", "1 if delta_f lies below the first edge of the tabulated P(x) (C extended as a power law)"},
       {"delta_mu", "mu_c - mu of the static state"},
       {"V_yield", "noise amplitude above which the static state yields (0 iff flows_without_noise)"},

@@ -40,10 +40,21 @@ int sign(double x) { return (x > 0) - (x < 0); }
 FlowCurveFeatures analyze_flow_curve(const FrictionLaw& law, const FlowCurveOptions& opts) {
   opts.validate();
   FlowCurveFeatures f;
-  f.mu_static = law.mu_at_rest();
-  f.mu_I0 = law.mu(opts.I0);
   const std::string where = fmt::format("flow curve (Delta={:.6g})", law.Delta());
-  auto mu_ln = [&](double x) { return law.mu(std::exp(x)); };
+  // μ(I), flagging g < 0 wherever the analysis looks (FlowCurveFeatures::g_negative).
+  auto mu_at = [&](double I) {
+    const FrictionPoint p = law.evaluate(I);
+    if (!p.converged)
+      throw NumericalError(fmt::format("{}: chi did not converge at I={:.17g} (residual {:.3g})", where, I, p.residual));
+    if (p.g < 0 && (!f.g_negative || I < f.I_g_negative)) {
+      f.g_negative = true;
+      f.I_g_negative = I;
+    }
+    return p.mu;
+  };
+  auto mu_ln = [&](double x) { return mu_at(std::exp(x)); };
+  f.mu_static = mu_at(0.0);
+  f.mu_I0 = mu_at(opts.I0);
 
   // The scan: a log grid, widened by decades at an end where μ's trend says an extremum
   // lies beyond it. Left: μ(I) → μ(0⁺) as I → 0, so the edge's slope must point away from
@@ -89,7 +100,7 @@ FlowCurveFeatures analyze_flow_curve(const FrictionLaw& law, const FlowCurveOpti
       e.iterations = m.iterations;
     }
     e.I = std::exp(x);
-    e.mu = law.mu(e.I);
+    e.mu = mu_at(e.I);
     f.iterations += e.iterations;
     f.extrema.push_back(e);
   }

@@ -69,7 +69,9 @@ LoopResult run_hysteresis_loop(const FrictionLaw& law, const LoopParams& lp) {
   bool flowing = false;
   double I = 0.0;
   auto record = [&](double t, double mu_app) {
-    out.samples.push_back({t, mu_app, I, flowing});
+    const bool g_neg = law.evaluate(std::max(I, 0.0)).g < 0;  // flagged, never passed on silently
+    out.samples.push_back({t, mu_app, I, flowing, g_neg});
+    out.g_negative = out.g_negative || g_neg;
     out.I_peak = std::max(out.I_peak, I);
   };
   auto add_event = [&](LoopEventKind kind, int cycle, double t, double mu_app) {

@@ -63,6 +63,11 @@ struct FlowCurveFeatures {
   double I_start = 0;
   bool drops_to_creep = false;  // creep regime with μ(I*) > μ_static
   double I_drop = 0;
+  // g(χ) < 0 (χ > 1/b for g = 1 − bχ: a negative static friction, outside the model's
+  // meaning) at some point the analysis evaluated: the scan grid, the extrema, I₀, I_start,
+  // I_drop. I_g_negative is the smallest such I (0 if none). Solved as written and flagged.
+  bool g_negative = false;
+  double I_g_negative = 0;
   int iterations = 0;  // minimiser + root finder iterations
 };
 

@@ -39,6 +39,7 @@ struct LoopParams {
 struct LoopSample {
   double t = 0, mu_app = 0, I = 0;
   bool flowing = false;
+  bool g_negative = false;  // g(χ(I)) < 0 here (χ > 1/b: outside the model; solved as written)
 };
 
 enum class LoopEventKind { start, stop, jump_up, jump_down };
@@ -62,6 +63,7 @@ struct LoopResult {
   double mu_start = 0, mu_stop = 0;       // μ_app at those events (0 if not; see the flags)
   double width = 0;                       // mu_start − mu_stop if both happened, else 0
   double I_peak = 0;                      // largest I reached
+  bool g_negative = false;                // g < 0 at some sample of any cycle (LoopSample::g_negative)
   double mu_static = 0;                   // μ(0⁺) of the law
   long steps = 0, rhs_evaluations = 0;
 };
