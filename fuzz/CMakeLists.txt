@@ -26,6 +26,7 @@ if(GOUGE_FUZZ)
   set(fuzz_deps_scene_toml tomlplusplus::tomlplusplus)
   set(fuzz_sources_parameter_range ${CMAKE_SOURCE_DIR}/theory/io/parameter_range.cpp)
   set(fuzz_sources_sweep_reader ${CMAKE_SOURCE_DIR}/fits/io/sweep_reader.cpp)
+  set(fuzz_deps_sweep_reader tomlplusplus::tomlplusplus)
   foreach(t ${fuzz_targets})
     add_executable(fuzz_${t} ${t}.cpp ${fuzz_sources_${t}})
     target_include_directories(fuzz_${t} PRIVATE ${CMAKE_SOURCE_DIR}/dem/include ${CMAKE_SOURCE_DIR}/theory/include

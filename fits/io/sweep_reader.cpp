@@ -4,6 +4,7 @@
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include "gouge/fits/sweep.hpp"
 #include "gouge/support/error.hpp"
@@ -15,20 +16,34 @@ namespace {
 
 std::string fname(const std::filesystem::path& p) { return p.filename().string(); }
 
-// Numeric or string attribute by type class; other classes are ignored.
-void read_root_attributes(const H5::H5File& file, RunRecord& rec) {
-  const int n = file.getNumAttrs();
-  for (int i = 0; i < n; ++i) {
-    H5::Attribute a = file.openAttribute(static_cast<unsigned>(i));
-    const std::string name = a.getName();
-    const H5T_class_t cls = a.getTypeClass();
-    if (a.getSpace().getSimpleExtentNpoints() != 1) continue;
-    if (cls == H5T_STRING) {
-      rec.strings[name] = h5::read_string(a);
-    } else if (cls == H5T_INTEGER || cls == H5T_FLOAT) {
-      double v = 0;
-      a.read(H5::PredType::NATIVE_DOUBLE, &v);
-      rec.numbers[name] = v;
+// The scene keys, from the root attribute `scene` (the resolved scene as TOML, which every
+// `gouge shear` has written since schema 1), opened by name: numbers (integer, float, bool as
+// 0/1) and strings, named "section.key" as the flat attributes beside it. Not by iterating the
+// root's attributes by index: libhdf5 1.10.8 dereferences a null pointer inside
+// H5Aopen_by_idx (H5A__attr_release_table) when the attribute table of a corrupt file fails
+// to build — found by the sweep_reader fuzzer, inputs kept as
+// fuzz/corpus/sweep_reader/hdf5-segv-attribute-table-* — whereas opening one attribute by
+// name fails with an exception.
+void read_scene_keys(const H5::H5File& file, RunRecord& rec, const std::string& name) {
+  if (!file.attrExists("scene"))
+    throw IoError(fmt::format("{}: not a gouge run file (no root attribute 'scene', the resolved scene)", name));
+  const std::string text = h5::get_attr_string(file, "scene");
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view{"scene"});
+  } catch (const toml::parse_error& e) {
+    throw IoError(fmt::format("{}: root attribute 'scene' is not TOML: {}", name, std::string(e.description())));
+  }
+  for (const auto& [section, node] : root) {
+    const toml::table* t = node.as_table();
+    if (!t) throw IoError(fmt::format("{}: root attribute 'scene': '{}' is not a [section]", name, section.str()));
+    for (const auto& [key, v] : *t) {
+      const std::string full = std::string(section.str()) + "." + std::string(key.str());
+      if (const auto* i = v.as_integer()) rec.numbers[full] = static_cast<double>(i->get());
+      else if (const auto* f = v.as_floating_point()) rec.numbers[full] = f->get();
+      else if (const auto* b = v.as_boolean()) rec.numbers[full] = b->get() ? 1.0 : 0.0;
+      else if (const auto* str = v.as_string()) rec.strings[full] = str->get();
+      else throw IoError(fmt::format("{}: root attribute 'scene': {} is not a number, boolean or string", name, full));
     }
   }
 }
@@ -89,7 +104,7 @@ RunRecord read_run(const std::filesystem::path& file) {
       throw IoError(fmt::format("{}: schema_version = {}, this reader supports {} to {} (docs/schema.md)",
                                 name, version, oldest_supported_schema_version, supported_schema_version));
     rec.schema_version = version;
-    read_root_attributes(h, rec);
+    read_scene_keys(h, rec, name);
     for (const char* key : {"contact.delta", "contact.mu_p", "particles.n"})
       if (!rec.numbers.count(key))
         throw IoError(fmt::format("{}: incomplete: missing scene attribute '{}'", name, key));

@@ -1,11 +1,35 @@
 // Writer of synthetic run files in the run schema (docs/schema.md), for tests and demos.
 #include <H5Cpp.h>
+#include <toml++/toml.h>
+#include <sstream>
 
 #include "gouge/fits/synthetic.hpp"
 #include "gouge/support/error.hpp"
 #include "gouge/support/h5.hpp"
 
 namespace gouge::fits {
+
+namespace {
+
+// The `scene` attribute of a run file: its "section.key" numbers and strings as TOML (what
+// read_run takes the scene keys from), in the writer's key order.
+std::string scene_toml(const SyntheticRun& run) {
+  toml::table root;
+  auto put = [&root](const std::string& full, auto value) {
+    const auto dot = full.find('.');
+    if (dot == std::string::npos) return;  // not a scene key
+    const std::string section = full.substr(0, dot), key = full.substr(dot + 1);
+    if (!root.contains(section)) root.insert(section, toml::table{});
+    root[section].as_table()->insert_or_assign(key, value);
+  };
+  for (const auto& [k, v] : run.numbers) put(k, v);
+  for (const auto& [k, v] : run.strings) put(k, v);
+  std::ostringstream os;
+  os << root;
+  return os.str();
+}
+
+}  // namespace
 
 void write_synthetic_run(const std::filesystem::path& file, const SyntheticRun& run) {
   try {
@@ -19,6 +43,7 @@ void write_synthetic_run(const std::filesystem::path& file, const SyntheticRun& 
     h5::set_attr(f, "created", "1970-01-01T00:00:00Z");
     for (const auto& [k, v] : run.numbers) h5::set_attr(f, k, v);
     for (const auto& [k, v] : run.strings) h5::set_attr(f, k, v);
+    h5::set_attr(f, "scene", scene_toml(run));
     H5::Group info = f.createGroup("info");
     if (run.Q) h5::set_attr(info, "Q", *run.Q);
     H5::Group summary = f.createGroup("summary");
