@@ -58,6 +58,11 @@ void write_run(const std::string& path, const Scene& scene, const RunOutput& out
     h5::set_attr(info, "seconds_integrate", i.seconds_integrate);
     h5::set_attr(info, "seconds_measure", i.seconds_measure);
     h5::set_attr(info, "neighbor_rebuilds", i.neighbor_rebuilds);
+    if (i.forced) {
+      h5::set_attr(info, "forcing_amplitude", i.forcing_amplitude);
+      h5::set_attr(info, "forcing_correlation_time", i.forcing_correlation_time);
+      h5::set_attr(info, "forcing_energy_per_grain", i.forcing_energy_per_grain);
+    }
     h5::set_attr(info, "p_ref", i.p_ref);
     h5::set_attr(info, "p_ref_source", i.p_ref_measured ? "measured: mean sigma_yy over the measured strain"
                                                         : "imposed: p = 1");

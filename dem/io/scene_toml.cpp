@@ -192,6 +192,18 @@ const std::vector<Key>& key_table() {
         "snapshots (disks in extended XYZ, contacts as a LAMMPS dump-local frame; docs/snapshots.md) at this many "
         "sample steps spread evenly over the measured strain, the last at its end; 0: none; at most the number "
         "of samples");
+    // [forcing]
+    add("forcing", "mode",
+        choice<ForcingMode>([](Scene& s) -> ForcingMode& { return s.forcing.mode; },
+                            {{"none", ForcingMode::none}, {"bulk", ForcingMode::bulk}}),
+        "external noise from the start of shear: none, or random bulk forcing of every free disk (an "
+        "Ornstein–Uhlenbeck force per disk; docs/dem.md, \"External noise\")");
+    add("forcing", "V", real([](Scene& s) -> double& { return s.forcing.V; }, 0, 1, false, false),
+        "the paper's dimensionless noise amplitude V = sqrt(E_e/(k_n D̄²/2)), E_e = m̄ (F0 τ_f/m̄)²/2 the "
+        "kinetic energy a free disk gains over one correlation time (bulk only; 0 unless forcing.mode = \"bulk\")");
+    add("forcing", "correlation_time_over_tc",
+        real([](Scene& s) -> double& { return s.forcing.correlation_time_over_tc; }, 0, 1e6, true, false),
+        "correlation time τ_f of the bulk forcing over the binary contact time t_c of two small disks");
     return k;
   }();
   return keys;
@@ -322,6 +334,8 @@ void validate(const Scene& scene) {
   if (scene.run.sample_every > scene.run.strain_measure)
     throw ConfigError("run.sample_every", scene.run.sample_every,
                       fmt::format("<= run.strain_measure = {:g}", scene.run.strain_measure));
+  if (scene.forcing.mode == ForcingMode::none && scene.forcing.V != 0)
+    throw ConfigError("forcing.V", scene.forcing.V, "0 unless forcing.mode = \"bulk\"");
   if (scene.drive.mode == DriveMode::lees_edwards && scene.drive.control == Control::volume &&
       scene.prepare.phi_init > scene.drive.phi)
     throw ConfigError("prepare.phi_init", scene.prepare.phi_init,

@@ -156,7 +156,7 @@ void serialize_clock(Archive& ar, clock_type::time_point& t) {
 // What the phases of one run share: the scene, the run's facts, the observers and the guard.
 template <class Law, class DriveT>
 struct RunContext {
-  static constexpr bool walls = std::is_same_v<DriveT, RoughWalls>;
+  static constexpr bool walls = !DriveT::periodic_y;  // rough walls (forced or not)
   RunContext(const Scene& sc_, const ProgressCallback& progress_, RunInfo& info_, Observers& observers_,
              std::function<void()> guard_)
       : sc(sc_), progress(progress_), info(info_), observers(observers_), guard(std::move(guard_)) {}
@@ -363,13 +363,12 @@ class MeasurePhase final : public Phase<Simulation<Law, DriveT>> {
 template <class Law, class DriveT>
 RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const CheckpointControl& ckpt,
                    const SnapshotSink& snapshots, RunState& s, AnyDrive* final_drive) {
-  constexpr bool walls = std::is_same_v<DriveT, RoughWalls>;
+  constexpr bool walls = !DriveT::periodic_y;
   s = RunState{};
   const Placement placed = build_particles(sc, s);
   const double free_area = placed.free_area, wall_half_area = placed.wall_half_area;
 
-  const double d_small = 2 * *std::min_element(s.radius.begin(), s.radius.begin() + s.n_free);
-  const double m_small = kPi * d_small * d_small / 4;
+  const double m_small = smallest_free_disk_mass(s);
   const NormalContactParameters small =
       normal_contact_parameters(sc.contact.delta, sc.contact.restitution, m_small, m_small);
   const double dt = sc.run.dt_over_tc * small.t_c;
@@ -390,6 +389,12 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
   info.n_wall_disks = s.n_bottom + s.n_top;
 
   DriveT drive = DriveT::for_scene(sc, s, placed);
+  if constexpr (requires { drive.forcing; }) {
+    info.forced = true;
+    info.forcing_amplitude = drive.forcing.amplitude;
+    info.forcing_correlation_time = drive.forcing.correlation_time;
+    info.forcing_energy_per_grain = drive.forcing.energy_per_grain(mean_free_disk_mass(s));
+  }
   // Threads pay only when a step is long against an OpenMP fork/join (a few µs, far more on a
   // loaded machine): below 2000 disks the force loop runs serially whatever run.threads says.
   constexpr int min_disks_per_run_for_threads = 2000;
@@ -484,9 +489,13 @@ RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, const Checkp
 // {damped, elastic} × {walls, lees-edwards}. A new drive: one line here.
 RunOutput dispatch(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, const SnapshotSink& sn,
                    RunState& s, AnyDrive* d) {
+  const bool forced = sc.forcing.mode == ForcingMode::bulk;
   switch (sc.drive.mode) {
-    case DriveMode::walls: return dispatch_law<RoughWalls>(sc, cb, ck, sn, s, d);
-    case DriveMode::lees_edwards: return dispatch_law<LeesEdwards>(sc, cb, ck, sn, s, d);
+    case DriveMode::walls:
+      return forced ? dispatch_law<Forced<RoughWalls>>(sc, cb, ck, sn, s, d) : dispatch_law<RoughWalls>(sc, cb, ck, sn, s, d);
+    case DriveMode::lees_edwards:
+      return forced ? dispatch_law<Forced<LeesEdwards>>(sc, cb, ck, sn, s, d)
+                    : dispatch_law<LeesEdwards>(sc, cb, ck, sn, s, d);
   }
   throw std::logic_error("run_shear: a drive.mode without a drive");
 }

@@ -90,35 +90,60 @@ RunOutput run_with_stops(const Scene& sc, const std::vector<int>& stops, RunStat
   }
 }
 
+// Stops `sc` at 10 %, 35 %, 60 % and 85 % of its checkpoint boundaries (preparation to
+// measurement), resumes each time, and compares output and final state with the uninterrupted run.
+void check_stop_and_resume(const Scene& sc) {
+  RunState ref_state;
+  const RunOutput ref = run_shear(sc, {}, ref_state);
+  // the run's checkpoint boundaries (one per chunk of ≤ 100 steps and per event), counted
+  CheckpointControl count;
+  int boundaries = 0;
+  count.due = [&] { ++boundaries; return false; };
+  run_shear(sc, {}, count);
+  REQUIRE(boundaries > 40);
+  const int q = boundaries / 4;
+  const std::vector<int> stops = {boundaries / 10, q, q, q};
+  RunState st;
+  int stopped = 0;
+  const RunOutput out = run_with_stops(sc, stops, st, stopped);
+  CHECK(stopped == 4);
+  check_same_output(ref, out);
+  REQUIRE(st.x.size() == ref_state.x.size());
+  for (std::size_t a = 0; a < st.x.size(); ++a) {
+    CHECK(same_bits(st.x[a], ref_state.x[a]));
+    CHECK(same_bits(st.vx[a], ref_state.vx[a]));
+    CHECK(same_bits(st.omega[a], ref_state.omega[a]));
+  }
+  CHECK(st.pairs.xi == ref_state.pairs.xi);
+  CHECK(st.fx_ext == ref_state.fx_ext);  // the bulk forcing's forces (empty unless forced)
+  CHECK(st.fy_ext == ref_state.fy_ext);
+}
+
 }  // namespace
 
 TEST_CASE("a run stopped and resumed from its checkpoints gives the same bits", "[system]") {
   for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls}) {
-    const Scene sc = tiny(mode);
-    RunState ref_state;
-    const RunOutput ref = run_shear(sc, {}, ref_state);
-    // the run's checkpoint boundaries (one per chunk of ≤ 100 steps and per event), counted
-    CheckpointControl count;
-    int boundaries = 0;
-    count.due = [&] { ++boundaries; return false; };
-    run_shear(sc, {}, count);
-    REQUIRE(boundaries > 40);
-    // stopped at 10 %, 35 %, 60 % and 85 % of them (preparation to measurement), resumed each time
-    const int q = boundaries / 4;
-    const std::vector<int> stops = {boundaries / 10, q, q, q};
-    RunState st;
-    int stopped = 0;
-    const RunOutput out = run_with_stops(sc, stops, st, stopped);
     INFO("mode " << (mode == DriveMode::walls ? "walls" : "lees-edwards"));
-    CHECK(stopped == 4);
-    check_same_output(ref, out);
-    REQUIRE(st.x.size() == ref_state.x.size());
-    for (std::size_t a = 0; a < st.x.size(); ++a) {
-      CHECK(same_bits(st.x[a], ref_state.x[a]));
-      CHECK(same_bits(st.vx[a], ref_state.vx[a]));
-      CHECK(same_bits(st.omega[a], ref_state.omega[a]));
-    }
-    CHECK(st.pairs.xi == ref_state.pairs.xi);
+    check_stop_and_resume(tiny(mode));
+  }
+}
+
+TEST_CASE("a run with random bulk forcing stopped and resumed gives the same bits (its RNG is in the checkpoint)",
+          "[system]") {
+  for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls}) {
+    INFO("mode " << (mode == DriveMode::walls ? "walls" : "lees-edwards"));
+    Scene sc = tiny(mode);
+    sc.forcing.mode = ForcingMode::bulk;
+    sc.forcing.V = 1e-2;  // = Δ: R_ext ~ 1, a forcing the run cannot miss
+    check_stop_and_resume(sc);
+    // and the forcing acts: the forced trajectory is not the unforced one
+    RunState forced, plain;
+    run_shear(sc, {}, forced);
+    run_shear(tiny(mode), {}, plain);
+    REQUIRE(forced.x.size() == plain.x.size());
+    CHECK(forced.x != plain.x);
+    CHECK(forced.fx_ext.size() == forced.x.size());
+    CHECK(plain.fx_ext.empty());
   }
 }
 

@@ -84,6 +84,23 @@ TEST_CASE("every physics key separates families, swept and protocol keys do not"
     le_aspect.numbers["drive.aspect"] = 3;
     CHECK(n_families({le, le_aspect}) == 1);
   }
+  {  // external noise: a forced run is its own family, by its V; no forcing pools with files without the keys
+    auto none = base;
+    none.strings["forcing.mode"] = "none";
+    none.numbers["forcing.V"] = 0;
+    none.numbers["forcing.correlation_time_over_tc"] = 1;
+    CHECK(n_families({base, none}) == 1);
+    auto none_tau = none;
+    none_tau.numbers["forcing.correlation_time_over_tc"] = 5;  // not read without a forcing
+    CHECK(n_families({none, none_tau}) == 1);
+    auto bulk = none, bulk2 = none;
+    bulk.strings["forcing.mode"] = bulk2.strings["forcing.mode"] = "bulk";
+    bulk.numbers["forcing.V"] = 1e-4;
+    bulk2.numbers["forcing.V"] = 3e-4;
+    CHECK(n_families({none, bulk}) == 2);
+    CHECK(n_families({base, bulk}) == 2);
+    CHECK(n_families({bulk, bulk2}) == 2);
+  }
   {  // walls runs: drive.control is not read
     auto other = base;
     other.strings["drive.control"] = "volume";

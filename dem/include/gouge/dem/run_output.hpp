@@ -62,6 +62,10 @@ struct RunInfo {
   // volume, ⟨σ_yy⟩ over the measured strain (p_ref_measured).
   double p_ref = 1;
   bool p_ref_measured = false;
+  // External noise (forcing.mode = "bulk", boundary/bulk_forcing.hpp): F0 [p D̄], τ_f [D̄ sqrt(ρ/p)]
+  // and the nominal energy per grain E_e = ½ m̄ (F0 τ_f/m̄)² [p D̄²]; written only when forced.
+  bool forced = false;
+  double forcing_amplitude = 0, forcing_correlation_time = 0, forcing_energy_per_grain = 0;
 };
 
 struct RunOutput {

@@ -66,6 +66,16 @@ struct MeasureConfig {
   int blocks = 10;                 // block averaging: number of blocks over the measured strain
 };
 
+enum class ForcingMode { none, bulk };
+
+// External noise (docs/dem.md, "External noise"): random bulk forcing of every free disk from
+// the start of shear, with the paper's dimensionless amplitude 𝒱 = sqrt(E_e/(½ k_n D̄²)).
+struct ForcingConfig {
+  ForcingMode mode = ForcingMode::none;
+  double V = 0;                          // 𝒱 of the forcing (bulk)
+  double correlation_time_over_tc = 1;   // τ_f/t_c, t_c the binary contact time of two small disks
+};
+
 struct SnapshotConfig {
   int count = 0;                   // snapshots over the measured strain, the last at its end (0: none)
 };
@@ -78,6 +88,7 @@ struct Scene {
   RunConfig run;
   MeasureConfig measure;
   SnapshotConfig snapshot;
+  ForcingConfig forcing;
 };
 
 }  // namespace gouge::dem

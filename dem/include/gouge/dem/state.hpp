@@ -12,7 +12,9 @@
 // Layout: indices [0, n_free) are free disks; [n_free, n_free + n_bottom) the bottom wall's
 // glued disks, then n_top top-wall disks (walls mode only). Wall disks have inv_mass = 0 and
 // inv_inertia = 0; their velocities are set by the drive, never by forces.
+#include <algorithm>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "gouge/dem/neighbors/verlet_list.hpp"
@@ -60,5 +62,20 @@ struct RunState {
 
   int n_total() const { return n_free + n_bottom + n_top; }
 };
+
+// Mass of the smallest free disk [ρ D̄²]: a pair of two of them is the reference of dt
+// (run.dt_over_tc, t_c) and of Q.
+inline double smallest_free_disk_mass(const RunState& s) {
+  if (s.n_free == 0) return 0.0;
+  const double d_small = 2 * *std::min_element(s.radius.begin(), s.radius.begin() + s.n_free);
+  return std::numbers::pi * d_small * d_small / 4;
+}
+
+// Mean mass of the free disks m̄ [ρ D̄²].
+inline double mean_free_disk_mass(const RunState& s) {
+  double m = 0;
+  for (int a = 0; a < s.n_free; ++a) m += s.mass[a];
+  return s.n_free > 0 ? m / s.n_free : 0.0;
+}
 
 }  // namespace gouge::dem

@@ -26,7 +26,8 @@ const std::vector<FreeKey>& family_free_keys();
 
 // True if `key` is a scene key the run's drive does not read (docs/scene.md: drive.control,
 // drive.barostat_tau only under lees-edwards — barostat_tau only with control = "pressure" —
-// and drive.aspect, drive.wall_mass only under walls): its default value says nothing.
+// and drive.aspect, drive.wall_mass only under walls; the forcing.* keys only under a forcing,
+// forcing.mode = "none" being the same as a file without them): its default value says nothing.
 bool mode_unused_key(const RunRecord& run, const std::string& key);
 
 // The keys of `run` that separate families, with their values as text ("{:.17g}" for numbers,

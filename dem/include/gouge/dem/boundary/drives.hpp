@@ -5,11 +5,12 @@
 // io/scene_toml.cpp and a line in run_shear (docs/design.md, "Adding a drive").
 #include <variant>
 
+#include "gouge/dem/boundary/bulk_forcing.hpp"
 #include "gouge/dem/boundary/lees_edwards.hpp"
 #include "gouge/dem/boundary/rough_walls.hpp"
 
 namespace gouge::dem {
 
-using AnyDrive = std::variant<RoughWalls, LeesEdwards>;
+using AnyDrive = std::variant<RoughWalls, LeesEdwards, Forced<RoughWalls>, Forced<LeesEdwards>>;
 
 }  // namespace gouge::dem

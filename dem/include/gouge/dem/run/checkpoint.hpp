@@ -9,8 +9,9 @@
 //    phase carries from one event to the next;
 //  - the run's counters: step counts of the finished phases, timers (run_shear's RunContext);
 //  - observer accumulators (observe/observers.hpp): each observer's serialize();
-//  - RNG states: none today — the run draws random numbers only while it places the disks,
-//    before the first step. A drive with a forcing RNG saves it as its state.
+//  - RNG states: the bulk forcing's generator (boundary/bulk_forcing.hpp), saved with the
+//    drive's bytes; otherwise the run draws random numbers only while it places the disks,
+//    before the first step.
 // A resumed run's output is bit-identical to that of an uninterrupted run
 // (tests/system/cli_checkpoint.cpp, tests/system/dem_checkpoint.cpp).
 #include <type_traits>
