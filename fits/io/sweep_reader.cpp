@@ -16,6 +16,23 @@ namespace {
 
 std::string fname(const std::filesystem::path& p) { return p.filename().string(); }
 
+// A root string attribute of a run file: fixed-length strings only, as `gouge shear` writes
+// them. A variable-length one is refused without reading it: libhdf5 1.10.8 copies past the
+// end of its buffer (H5HG_read, out of bounds, a segfault) when the global-heap entry of a
+// corrupt variable-length string claims more bytes than it holds (the sweep_reader fuzzer;
+// input kept as fuzz/corpus/sweep_reader/hdf5-oob-vlen-string-heap).
+std::string fixed_string_attr(const H5::H5File& file, const std::string& key, const std::string& name) {
+  if (!file.attrExists(key)) throw IoError(fmt::format("{}: no root attribute '{}'", name, key));
+  const H5::Attribute a = file.openAttribute(key);
+  if (a.getTypeClass() != H5T_STRING) throw IoError(fmt::format("{}: root attribute '{}' is not a string", name, key));
+  if (a.getStrType().isVariableStr())
+    throw IoError(fmt::format("{}: root attribute '{}' is a variable-length string; gouge run files hold fixed-length "
+                              "strings (variable-length ones are not read: libhdf5 1.10.8 can read past its buffer "
+                              "on a corrupt one)",
+                              name, key));
+  return h5::read_string(a);
+}
+
 // The scene keys, from the root attribute `scene` (the resolved scene as TOML, which every
 // `gouge shear` has written since schema 1), opened by name: numbers (integer, float, bool as
 // 0/1) and strings, named "section.key" as the flat attributes beside it. Not by iterating the
@@ -27,7 +44,7 @@ std::string fname(const std::filesystem::path& p) { return p.filename().string()
 void read_scene_keys(const H5::H5File& file, RunRecord& rec, const std::string& name) {
   if (!file.attrExists("scene"))
     throw IoError(fmt::format("{}: not a gouge run file (no root attribute 'scene', the resolved scene)", name));
-  const std::string text = h5::get_attr_string(file, "scene");
+  const std::string text = fixed_string_attr(file, "scene", name);
   toml::table root;
   try {
     root = toml::parse(text, std::string_view{"scene"});
@@ -94,7 +111,7 @@ RunRecord read_run(const std::filesystem::path& file) {
   try {
     if (!h.attrExists("schema"))
       throw IoError(fmt::format("{}: not a gouge run file (no root attribute 'schema')", name));
-    const std::string schema = h5::get_attr_string(h, "schema");
+    const std::string schema = fixed_string_attr(h, "schema", name);
     if (schema != "gouge-run")
       throw IoError(fmt::format("{}: schema = '{}', expected 'gouge-run'", name, schema));
     if (!h.attrExists("schema_version"))

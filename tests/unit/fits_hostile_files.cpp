@@ -37,6 +37,8 @@ fs::path file_with_null_string(const char* attr_name) {
 
 TEST_CASE("read_run: a NULL variable-length string attribute is an IoError, not a crash", "[unit]") {
   const fs::path p = file_with_null_string("schema");
-  CHECK_THROWS_WITH(gouge::fits::read_run(p), Catch::Contains("schema = ''"));
+  // refused before it is read: run files hold fixed-length strings (sweep_reader.cpp)
+  CHECK_THROWS_AS(gouge::fits::read_run(p), gouge::IoError);
+  CHECK_THROWS_WITH(gouge::fits::read_run(p), Catch::Contains("'schema' is a variable-length string"));
   fs::remove(p);
 }
