@@ -17,6 +17,11 @@ foreach(t ${fuzz_targets})
   add_test(NAME "fuzz: replay ${t} corpus" COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   set_tests_properties("fuzz: replay ${t} corpus" PROPERTIES TIMEOUT 300)
 endforeach()
+# Under the sanitizers (GOUGE_SANITIZE): libhdf5 asks malloc for 10^18 bytes on one corrupt
+# header, which an ordinary malloc refuses with NULL (and HDF5 with an error) but ASan aborts on
+# unless told to return NULL; its known leak on another is suppressed (docs/testing.md).
+set_tests_properties("fuzz: replay sweep_reader corpus" PROPERTIES ENVIRONMENT
+  "ASAN_OPTIONS=allocator_may_return_null=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_hdf5.supp")
 
 if(GOUGE_FUZZ)
   # The libFuzzer binaries compile only the sources of the parser they fuzz (not the whole
