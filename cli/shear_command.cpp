@@ -88,6 +88,10 @@ std::string format_duration(double s) {
 }
 
 class ProgressPrinter {
+  static bool in_time(const std::string& phase) {
+    return phase == "prepare" || phase == "ramp_up" || phase == "hold" || phase == "ramp_down";
+  }
+
  public:
   explicit ProgressPrinter(bool quiet) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1) {}
   void operator()(const dem::Progress& p) {
@@ -98,8 +102,8 @@ class ProgressPrinter {
     if (tty_) {
       const int width = 30;
       const int filled = static_cast<int>(frac * width);
-      // Preparation reports elapsed time against prepare.max_time, not strain.
-      const char* what = p.phase == "prepare" ? "time" : "strain";
+      // Preparation (against prepare.max_time) and the stress schedule report time, not strain.
+      const char* what = in_time(p.phase) ? "time" : "strain";
       fmt::print(stderr, "\r{:<9} [{}{}] {} {:.3g}/{:.3g}  {:.3g} {}/s  ETA {}   ", p.phase,
                  std::string(filled, '#'), std::string(width - filled, '.'), what, p.strain, p.strain_target, rate,
                  what, format_seconds(eta));
@@ -110,7 +114,7 @@ class ProgressPrinter {
       const int quarter = static_cast<int>(frac * 4);
       if (p.phase != phase_ || quarter > quarter_) {
         fmt::print(stderr, "gouge shear: {} {} {:.3g}/{:.3g} after {} steps, {:.1f} s\n", p.phase,
-                   p.phase == "prepare" ? "time" : "strain", p.strain, p.strain_target, p.steps, p.seconds);
+                   in_time(p.phase) ? "time" : "strain", p.strain, p.strain_target, p.steps, p.seconds);
         phase_ = p.phase;
         quarter_ = quarter;
       }
@@ -149,7 +153,14 @@ void run(const ShearArgs& args) {
   const dem::Scene scene = dem::io::load_scene(args.scene, args.set);
   check_writable(args.out);
   const dem::RunPlan plan = dem::plan_run(scene);  // refuses what cannot run, before any output
-  if (!args.quiet)
+  if (!args.quiet && scene.drive.mode == dem::DriveMode::stress_walls)
+    fmt::print(stderr,
+               "gouge shear: {} disks, dt = {:.3g} = {:g} t_c; stress schedule {} steps ({} samples x {}), "
+               "preparation up to {}; estimated {} of CPU time for the schedule at {:.2g} particle-steps/s (one core)\n",
+               scene.particles.n, plan.dt, scene.run.dt_over_tc, plan.steps_measure, plan.samples,
+               plan.steps_per_sample, plan.steps_prepare_max, format_duration(plan.estimated_seconds()),
+               dem::reference_particle_steps_per_second);
+  else if (!args.quiet)
     fmt::print(stderr,
                "gouge shear: {} disks, dt = {:.3g} = {:g} t_c; shear {} steps (transient {}, measure {} = {} "
                "samples x {}), preparation up to {}; estimated {} of CPU time for the shear at {:.2g} "
@@ -220,7 +231,7 @@ void run(const ShearArgs& args) {
   dem::io::remove_checkpoints(ckpt_path);
 
   std::string line = fmt::format("{}:", args.out);
-  for (const char* name : {"mu", "I", "Delta", "phi", "chi"}) {
+  for (const char* name : {"mu", "I", "Delta", "phi", "chi", "mu_start", "mu_stop", "delta_mu"}) {
     if (const dem::Estimate* e = find_summary(out, name))
       line += fmt::format("  {} = {:.4g} ± {:.2g}", name, e->mean, e->error());
   }

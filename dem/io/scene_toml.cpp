@@ -129,8 +129,10 @@ const std::vector<Key>& key_table() {
     // [drive]
     add("drive", "mode",
         choice<DriveMode>([](Scene& s) -> DriveMode& { return s.drive.mode; },
-                          {{"walls", DriveMode::walls}, {"lees-edwards", DriveMode::lees_edwards}}),
-        "rough walls at fixed pressure (the paper's set-up), or Lees–Edwards periodic box");
+                          {{"walls", DriveMode::walls}, {"lees-edwards", DriveMode::lees_edwards},
+                           {"stress-walls", DriveMode::stress_walls}}),
+        "rough walls at fixed pressure (the paper's set-up), Lees–Edwards periodic box, or rough walls at imposed "
+        "shear stress (top wall pushed by μ_app p L_x along the [stress] schedule; I is an output)");
     add("drive", "inertial_number", real([](Scene& s) -> double& { return s.drive.inertial_number; }, 0, 1, true, false),
         "target inertial number I = γ̇ D̄ sqrt(ρ/p) (= γ̇ in gouge units)");
     add("drive", "control",
@@ -145,6 +147,40 @@ const std::vector<Key>& key_table() {
         "walls: top-wall mass in units of the summed mass of its disks");
     add("drive", "barostat_tau", real([](Scene& s) -> double& { return s.drive.barostat_tau; }, 0, 1e6, true, false),
         "lees-edwards + pressure: relaxation time of L_y [D̄ sqrt(ρ/p)]");
+    // [stress] (drive.mode = "stress-walls")
+    auto stress_real = [&add](std::string name, std::function<double&(Scene&)> ref, double lo, double hi, bool lo_open,
+                              bool hi_open, std::string meaning) {
+      add("stress", std::move(name), real(std::move(ref), lo, hi, lo_open, hi_open), std::move(meaning));
+    };
+    stress_real("mu_initial", [](Scene& s) -> double& { return s.stress.mu_initial; }, 0, 10, false, false,
+                "stress-walls: applied friction μ_app = σ_xy/p at the start of the first ramp up (a value > 0 "
+                "is applied as a step)");
+    stress_real("mu_max", [](Scene& s) -> double& { return s.stress.mu_max; }, 0, 10, true, false,
+                "stress-walls: top of the ramp up (greater than stress.mu_initial)");
+    stress_real("rate_up", [](Scene& s) -> double& { return s.stress.rate_up; }, 0, 1, true, false,
+                "stress-walls: dμ_app/dt of the ramp up [1/(D̄ sqrt(ρ/p))]");
+    stress_real("hold", [](Scene& s) -> double& { return s.stress.hold; }, 0, 1e9, false, false,
+                "stress-walls: time held at stress.mu_max [D̄ sqrt(ρ/p)]; 0: no hold");
+    stress_real("mu_final", [](Scene& s) -> double& { return s.stress.mu_final; }, 0, 10, false, false,
+                "stress-walls: end of the ramp down (less than stress.mu_max)");
+    stress_real("rate_down", [](Scene& s) -> double& { return s.stress.rate_down; }, 0, 1, true, false,
+                "stress-walls: |dμ_app/dt| of the ramp down [1/(D̄ sqrt(ρ/p))]");
+    stress_real("sample_every", [](Scene& s) -> double& { return s.stress.sample_every; }, 0, 1e6, true, false,
+                "stress-walls: time between samples [D̄ sqrt(ρ/p)]; the resolution of μ_start and μ_stop is the "
+                "rate times this");
+    stress_real("I_threshold", [](Scene& s) -> double& { return s.stress.I_threshold; }, 0, 1, true, true,
+                "stress-walls: I above which the layer flows (flow start: the first sample of the run above it that "
+                "lasts to the top of the ramp, at least stress.persist samples; stop: below it for stress.persist "
+                "samples in the ramp down)");
+    add("stress", "persist", int_key([](Scene& s) -> int& { return s.stress.persist; }, 1, 1'000'000),
+        "stress-walls: samples a start or stop must last to count");
+    stress_real("I_max", [](Scene& s) -> double& { return s.stress.I_max; }, 0, 10, true, false,
+                "stress-walls: runaway guard: I = V/H beyond it ends the ramp up or the hold (the ramp down "
+                "starts from the μ_app reached); beyond twice it in the ramp down the run stops with an error "
+                "(greater than stress.I_threshold)");
+    add("stress", "cycles", int_key([](Scene& s) -> int& { return s.stress.cycles; }, 1, 1000),
+        "stress-walls: up–hold–down cycles; a later cycle ramps up from stress.mu_final; the summary's μ_start, "
+        "μ_stop are the last cycle's");
     // [prepare]
     add("prepare", "phi_init", real([](Scene& s) -> double& { return s.prepare.phi_init; }, 0, 0.6, true, false),
         "packing fraction of the random non-overlapping placement");
@@ -340,6 +376,19 @@ void validate(const Scene& scene) {
       scene.prepare.phi_init > scene.drive.phi)
     throw ConfigError("prepare.phi_init", scene.prepare.phi_init,
                       fmt::format("<= drive.phi = {:g} (compression only)", scene.drive.phi));
+  if (scene.drive.mode == DriveMode::stress_walls) {
+    const StressConfig& st = scene.stress;
+    if (!(st.mu_max > st.mu_initial))
+      throw ConfigError("stress.mu_max", st.mu_max, fmt::format("> stress.mu_initial = {:g}", st.mu_initial));
+    if (!(st.mu_final < st.mu_max))
+      throw ConfigError("stress.mu_final", st.mu_final, fmt::format("< stress.mu_max = {:g}", st.mu_max));
+    if (!(st.I_max > st.I_threshold))
+      throw ConfigError("stress.I_max", st.I_max, fmt::format("> stress.I_threshold = {:g}", st.I_threshold));
+    if (scene.snapshot.count != 0)
+      throw ConfigError("snapshot.count", std::to_string(scene.snapshot.count),
+                        "0 under drive.mode = \"stress-walls\" (snapshots follow the measured strain of a "
+                        "rate-controlled run)");
+  }
 }
 
 Scene parse_scene(const std::string& toml_text, const std::string& origin,

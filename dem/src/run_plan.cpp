@@ -13,6 +13,45 @@
 
 namespace gouge::dem {
 
+namespace {
+
+// The stress schedule's steps (src/shear.cpp, StressPhase): the ramps at their rates, the hold,
+// a sample every stress.sample_every; no strain is imposed.
+RunPlan plan_stress(const Scene& sc, RunPlan plan) {
+  const StressConfig& st = sc.stress;
+  const double prepare = std::max(sc.prepare.max_time / plan.dt, 20 / sc.run.dt_over_tc);
+  const double up = std::ceil((st.mu_max - st.mu_initial) / (st.rate_up * plan.dt));
+  const double hold = std::round(st.hold / plan.dt);
+  const double down = std::ceil(std::abs(st.mu_max - st.mu_final) / (st.rate_down * plan.dt));
+  const double up_later = std::ceil((st.mu_max - st.mu_final) / (st.rate_up * plan.dt));  // cycles 2, 3, …
+  const double cycles = st.cycles;
+  const double total = up + (cycles - 1) * up_later + cycles * (hold + down);
+  if (!(prepare <= max_run_steps && total <= max_run_steps))
+    throw ConfigError("stress.rate_up, stress.hold, stress.rate_down, contact.delta, run.dt_over_tc",
+                      fmt::format("the schedule needs {:.3g} steps of dt = {:.3g} (preparation up to {:.3g}); at "
+                                  "most {:g} steps can run",
+                                  total, plan.dt, prepare, max_run_steps));
+  const double per_exact = st.sample_every / plan.dt;
+  if (!(per_exact >= 1) || !(per_exact <= max_run_steps))
+    throw ConfigError("stress.sample_every", st.sample_every,
+                      fmt::format(">= one time step dt = {:.3g} (from contact.delta and run.dt_over_tc)", plan.dt));
+  const double per = std::max(1.0, std::round(per_exact));
+  const double samples = std::ceil(up / per) + (cycles - 1) * std::ceil(up_later / per) +
+                         cycles * (std::ceil(hold / per) + std::ceil(down / per));
+  if (!(samples <= max_run_samples))
+    throw ConfigError("stress.sample_every", st.sample_every,
+                      fmt::format("at most {:g} samples over the schedule (they are held in memory)", max_run_samples));
+  plan.steps_prepare_max = static_cast<std::int64_t>(std::ceil(prepare));
+  plan.steps_transient = 0;
+  plan.steps_per_sample = static_cast<std::int64_t>(per);
+  plan.samples = static_cast<std::int64_t>(samples);
+  plan.steps_measure = static_cast<std::int64_t>(total);
+  plan.particle_steps = double(sc.particles.n) * total;
+  return plan;
+}
+
+}  // namespace
+
 RunPlan plan_run(const Scene& sc) {
   RunPlan plan;
   const std::vector<double> d = disk_diameters(sc.particles.n, sc.particles.size_ratio, sc.particles.polydispersity);
@@ -20,6 +59,7 @@ RunPlan plan_run(const Scene& sc) {
   const double m_small = std::numbers::pi * d_small * d_small / 4;
   plan.t_c = normal_contact_parameters(sc.contact.delta, sc.contact.restitution, m_small, m_small).t_c;
   plan.dt = sc.run.dt_over_tc * plan.t_c;
+  if (sc.drive.mode == DriveMode::stress_walls) return plan_stress(sc, plan);
   const double I = sc.drive.inertial_number;
   plan.strain_per_step = I * plan.dt;
 
@@ -85,6 +125,17 @@ void require_measured(const RunOutput& out) {
       throw NumericalError(fmt::format("mu = {:g} over the measured strain (no contacts or a blown-up state); "
                                        "no summary", e.value.mean));
   }
+}
+
+void require_sampled(const RunOutput& out) {
+  const Series* I = out.find("I");
+  const Series* mu = out.find("mu_app");
+  if (out.info.steps_measure <= 0 || !I || I->values.empty() || !mu)
+    throw NumericalError(fmt::format("the stress schedule took no samples ({} steps); no summary", out.info.steps_measure));
+  for (std::size_t k = 0; k < I->values.size(); ++k)
+    if (!std::isfinite(I->values[k]) || !std::isfinite(mu->values[k]))
+      throw NumericalError(fmt::format("sample {} of the stress schedule has I = {:g}, mu_app = {:g}; no summary", k,
+                                       I->values[k], mu->values[k]));
 }
 
 namespace {

@@ -1,6 +1,6 @@
 // run_shear: preparation (placement, compression), transient shear, sampled measurement.
 // The contact law × drive combination is chosen once here; the instantiated combinations are
-// the eight listed in dispatch() at the bottom of this file. docs/dem.md describes the protocol.
+// the 24 listed in dispatch() at the bottom of this file. docs/dem.md describes the protocol.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -360,10 +360,142 @@ class MeasurePhase final : public Phase<Simulation<Law, DriveT>> {
   clock_type::time_point t0_;
 };
 
+// One part of the stress schedule (drive.mode = "stress-walls", boundary/stress_walls.hpp): the
+// ramp up from stress.mu_initial to stress.mu_max at stress.rate_up, the hold at the μ_app
+// reached for stress.hold, the ramp down to stress.mu_final at stress.rate_down; stress.cycles
+// times, a later cycle ramping up from stress.mu_final. A sample
+// every stress.sample_every of time (and at the phase's last step) goes to the observers. The
+// runaway guard: V_x/H > stress.I_max at a sample ends the ramp up (the hold is then skipped,
+// the ramp down starts from the μ_app reached) or the hold; in the ramp down, where the wall's
+// inertia still carries I past stress.I_max for a while after such an end, V_x/H > 2 stress.I_max
+// stops the run.
+template <class Law, class DriveT>
+class StressPhase final : public Phase<Simulation<Law, DriveT>> {
+  using Sim = Simulation<Law, DriveT>;
+
+ public:
+  enum Kind { ramp_up = 0, hold = 1, ramp_down = 2 };
+  StressPhase(RunContext<Law, DriveT>& c, Kind kind, int cycle) : c_(c), kind_(kind), cycle_(cycle) {
+    per_ = std::max<std::int64_t>(1, std::llround(c_.sc.stress.sample_every / c_.dt));
+    cs_.mu_p = c_.mu_p;
+    c_.observers.request(cs_);
+  }
+  const char* name() const override { return kind_ == ramp_up ? "ramp_up" : kind_ == hold ? "hold" : "ramp_down"; }
+  void begin(Sim& sim) override {
+    const StressConfig& st = c_.sc.stress;
+    RunState& s = sim.state();
+    DriveT& d = sim.drive();
+    const double dt = c_.dt;
+    if (kind_ == ramp_up && cycle_ > 0) {  // a later cycle: up from where the last ramp down ended
+      d.runaway = false;
+      from_ = d.mu_app(dt);
+      to_ = st.mu_max;
+      rate_ = st.rate_up;
+      steps_ = DriveT::ramp_steps(from_, to_, rate_, dt);
+    } else if (kind_ == ramp_up) {  // the start of the schedule, as TransientPhase::begin is the start of shear
+      d.begin_stress(s);
+      c_.info.L_x = s.L_x;
+      c_.info.L_y = d.gap();
+      s.strain = 0;
+      c_.timers0 = sim.timers();
+      c_.rebuilds0 = s.rebuilds;
+      c_.t_shear = clock_type::now();
+      from_ = st.mu_initial;
+      to_ = st.mu_max;
+      rate_ = st.rate_up;
+      steps_ = DriveT::ramp_steps(from_, to_, rate_, dt);
+    } else if (kind_ == hold) {
+      from_ = to_ = d.mu_app(dt);
+      rate_ = 0;
+      steps_ = d.runaway ? 0 : std::llround(st.hold / dt);
+    } else {
+      from_ = d.mu_app(dt);
+      to_ = st.mu_final;
+      rate_ = st.rate_down;
+      steps_ = DriveT::ramp_steps(from_, to_, rate_, dt);
+    }
+    d.set_schedule(from_, to_, rate_);
+    t0_ = clock_type::now();
+  }
+  // per − 1 plain steps, then the sample step; the phase's last step is a sample step too
+  std::int64_t plain_steps_before_event(std::int64_t steps) const override {
+    return std::min((per_ - 1) - steps % per_, (steps_ - 1) - steps);
+  }
+  std::int64_t event(Sim& sim, std::int64_t steps) override {
+    const StressConfig& st = c_.sc.stress;
+    const RunState& s = sim.state();
+    DriveT& d = sim.drive();
+    cs_.reset();
+    sim.template step<true>(&cs_);
+    const auto tm = clock_type::now();
+    const StressInterval in = d.take_interval(s);
+    StressReading r;
+    r.cycle = cycle_;
+    r.phase = kind_;
+    r.mu_app = d.mu_app(c_.dt);
+    r.I = in.I;
+    r.I_now = d.inertial_number_now();
+    r.sigma_xy_wall = in.sigma_xy;
+    r.sigma_yy_wall = in.sigma_yy;
+    Sample x{s, cs_, d.region(s), d.geometry(s), s.strain, s.time - d.t_start, 0};
+    x.stress = &r;
+    c_.observers.sample(x);
+    c_.seconds_measure += seconds_since(tm);
+    taken_ = steps + 1;
+    if (!std::isfinite(r.I_now))
+      throw NumericalError(fmt::format("the top wall's velocity is {:g} in the {} at step {}", r.I_now * d.gap(),
+                                       name(), s.step));
+    if (kind_ == ramp_down && r.I_now > 2 * st.I_max)
+      throw NumericalError(fmt::format(
+          "the top wall ran away in the ramp down: I = V_x/H = {:.3g} > 2 stress.I_max = {:g} at mu_app = {:.4g}, "
+          "time {:.4g}; lower stress.mu_max or raise stress.I_max",
+          r.I_now, 2 * st.I_max, r.mu_app, s.time - d.t_start));
+    if (kind_ != ramp_down && r.I_now > st.I_max) {
+      d.runaway = true;  // ends the ramp up (the hold is skipped) or the hold
+      done_ = true;
+    }
+    if (++k_ % 20 == 0)
+      c_.report(name(), static_cast<double>(taken_) * c_.dt, static_cast<double>(steps_) * c_.dt, taken_,
+                seconds_since(t0_));
+    return 1;
+  }
+  bool done() const override { return done_ || taken_ >= steps_; }
+  void end(Sim& sim, std::int64_t steps) override {
+    c_.guard();
+    c_.report(name(), static_cast<double>(steps) * c_.dt, static_cast<double>(steps_) * c_.dt, steps, seconds_since(t0_));
+    c_.info.steps_measure += steps;
+    c_.info.wall_time_measure_seconds += seconds_since(t0_);
+    (void)sim;
+  }
+  void serialize(Archive& ar) override {
+    ar.value(from_);
+    ar.value(to_);
+    ar.value(rate_);
+    ar.value(steps_);
+    ar.value(taken_);
+    ar.value(k_);
+    ar.value(done_);
+    serialize_clock(ar, t0_);
+  }
+
+ private:
+  RunContext<Law, DriveT>& c_;
+  Kind kind_;
+  int cycle_;                   // up–hold–down cycle, from 0
+  std::int64_t per_ = 1;        // steps per sample
+  double from_ = 0, to_ = 0, rate_ = 0;  // set in begin(): the ramp down starts where the ramp up ended
+  std::int64_t steps_ = 0;      // the phase's length
+  std::int64_t taken_ = 0, k_ = 0;  // steps taken, samples taken
+  bool done_ = false;           // ended by the runaway guard
+  ContactSample cs_;
+  clock_type::time_point t0_;
+};
+
 template <class Law, class DriveT>
 RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const CheckpointControl& ckpt,
                    const SnapshotSink& snapshots, RunState& s, AnyDrive* final_drive) {
   constexpr bool walls = !DriveT::periodic_y;
+  constexpr bool stress = std::is_base_of_v<StressWalls, DriveT>;  // stress-controlled walls (forced or not)
   s = RunState{};
   const Placement placed = build_particles(sc, s);
   const double free_area = placed.free_area, wall_half_area = placed.wall_half_area;
@@ -425,8 +557,14 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
   ctx.mu_p = law.mu_p;
   PhaseList<Simulation<Law, DriveT>> phases;
   phases.push_back(std::make_unique<PreparePhase<Law, DriveT>>(ctx));
-  phases.push_back(std::make_unique<TransientPhase<Law, DriveT>>(ctx));
-  phases.push_back(std::make_unique<MeasurePhase<Law, DriveT>>(ctx));
+  if constexpr (stress) {  // the schedule of [stress]: each part its own phase
+    using SP = StressPhase<Law, DriveT>;
+    for (int cycle = 0; cycle < sc.stress.cycles; ++cycle)
+      for (auto kind : {SP::ramp_up, SP::hold, SP::ramp_down}) phases.push_back(std::make_unique<SP>(ctx, kind, cycle));
+  } else {
+    phases.push_back(std::make_unique<TransientPhase<Law, DriveT>>(ctx));
+    phases.push_back(std::make_unique<MeasurePhase<Law, DriveT>>(ctx));
+  }
   Cursor cursor;
 
   // A checkpoint: run/checkpoint.hpp
@@ -486,7 +624,8 @@ RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, const Checkp
 }
 
 // The drive the scene names; the instantiated combinations: {frictional, frictionless} ×
-// {damped, elastic} × {walls, lees-edwards}. A new drive: one line here.
+// {damped, elastic} × {walls, lees-edwards, stress-walls} × {unforced, Forced<…>}. A new drive: one
+// line here.
 RunOutput dispatch(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, const SnapshotSink& sn,
                    RunState& s, AnyDrive* d) {
   const bool forced = sc.forcing.mode == ForcingMode::bulk;
@@ -496,6 +635,8 @@ RunOutput dispatch(const Scene& sc, const ProgressCallback& cb, const Checkpoint
     case DriveMode::lees_edwards:
       return forced ? dispatch_law<Forced<LeesEdwards>>(sc, cb, ck, sn, s, d)
                     : dispatch_law<LeesEdwards>(sc, cb, ck, sn, s, d);
+    case DriveMode::stress_walls:
+      return forced ? dispatch_law<Forced<StressWalls>>(sc, cb, ck, sn, s, d) : dispatch_law<StressWalls>(sc, cb, ck, sn, s, d);
   }
   throw std::logic_error("run_shear: a drive.mode without a drive");
 }
@@ -509,7 +650,8 @@ RunOutput run_shear_impl(const Scene& sc, const ProgressCallback& cb, const Chec
   } catch (const DivergenceError& e) {
     throw DivergenceError(e.cause(), e.step(), e.detail() + "; " + divergence_remedy(e.cause(), sc));
   }
-  require_measured(out);
+  if (sc.drive.mode == DriveMode::stress_walls) require_sampled(out);
+  else require_measured(out);
   return out;
 }
 

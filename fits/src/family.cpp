@@ -56,10 +56,12 @@ bool mode_unused_key(const RunRecord& run, const std::string& key) {
   const std::string mode = run.string("drive.mode");
   if (key == "drive.control") return mode != "lees-edwards";
   if (key == "drive.barostat_tau") return mode != "lees-edwards" || run.string("drive.control", "pressure") != "pressure";
-  if (key == "drive.aspect" || key == "drive.wall_mass") return mode != "walls";
+  if (key == "drive.aspect" || key == "drive.wall_mass") return mode != "walls" && mode != "stress-walls";
   // External noise off (forcing.mode "none", or a file from before the forcing keys) says
   // nothing, and its amplitude and time scale are read only under a forcing.
   if (key.rfind("forcing.", 0) == 0) return run.string("forcing.mode", "none") == "none";
+  // the [stress] schedule (drive.mode = "stress-walls"): files written before it have no such keys
+  if (key.rfind("stress.", 0) == 0) return mode != "stress-walls";
   return false;
 }
 

@@ -27,12 +27,27 @@ Scene tiny(DriveMode mode) {
   sc.run.sample_every = 0.02;
   sc.measure.pdf_x = true;
   sc.measure.profile = true;
+  if (mode == DriveMode::stress_walls) {  // two cycles of a schedule that flows: every phase crossed
+    sc.stress.mu_initial = 0;
+    sc.stress.mu_max = 0.45;
+    sc.stress.rate_up = 0.03;
+    sc.stress.hold = 5;
+    sc.stress.mu_final = 0.1;
+    sc.stress.rate_down = 0.03;
+    sc.stress.sample_every = 0.5;
+    sc.stress.persist = 2;
+    sc.stress.cycles = 2;
+  }
   return sc;
+}
+
+const char* mode_name(DriveMode m) {
+  return m == DriveMode::walls ? "walls" : m == DriveMode::stress_walls ? "stress-walls" : "lees-edwards";
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-void check_same_output(const RunOutput& a, const RunOutput& b) {
+void check_same_output(const RunOutput& a, const RunOutput& b, std::size_t min_tables = 2) {
   REQUIRE(a.timeseries.size() == b.timeseries.size());
   for (std::size_t k = 0; k < a.timeseries.size(); ++k) {
     INFO(a.timeseries[k].name);
@@ -48,7 +63,7 @@ void check_same_output(const RunOutput& a, const RunOutput& b) {
   }
   // every table an observer wrote (P(x), the profile), every dataset and attribute
   REQUIRE(a.tables.size() == b.tables.size());
-  REQUIRE(a.tables.size() >= 2);  // the scene measures P(x) and the profile
+  REQUIRE(a.tables.size() >= min_tables);  // P(x) and the profile (stress walls: the flow events)
   for (std::size_t t = 0; t < a.tables.size(); ++t) {
     INFO(a.tables[t].name);
     REQUIRE(a.tables[t].reals.size() == b.tables[t].reals.size());
@@ -107,7 +122,14 @@ void check_stop_and_resume(const Scene& sc) {
   int stopped = 0;
   const RunOutput out = run_with_stops(sc, stops, st, stopped);
   CHECK(stopped == 4);
-  check_same_output(ref, out);
+  const bool stress = sc.drive.mode == DriveMode::stress_walls;
+  check_same_output(ref, out, stress ? 1 : 2);
+  if (stress) {  // the schedule went through both cycles, and the layer flowed
+    const Series* cyc = ref.find("stress_cycle");
+    REQUIRE(cyc);
+    CHECK(cyc->values.back() == 1.0);
+    CHECK(ref.table("flow_events")->integer("kind").size() >= 2);
+  }
   REQUIRE(st.x.size() == ref_state.x.size());
   for (std::size_t a = 0; a < st.x.size(); ++a) {
     CHECK(same_bits(st.x[a], ref_state.x[a]));
@@ -122,16 +144,16 @@ void check_stop_and_resume(const Scene& sc) {
 }  // namespace
 
 TEST_CASE("a run stopped and resumed from its checkpoints gives the same bits", "[system]") {
-  for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls}) {
-    INFO("mode " << (mode == DriveMode::walls ? "walls" : "lees-edwards"));
+  for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls, DriveMode::stress_walls}) {
+    INFO("mode " << mode_name(mode));
     check_stop_and_resume(tiny(mode));
   }
 }
 
 TEST_CASE("a run with random bulk forcing stopped and resumed gives the same bits (its RNG is in the checkpoint)",
           "[system]") {
-  for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls}) {
-    INFO("mode " << (mode == DriveMode::walls ? "walls" : "lees-edwards"));
+  for (DriveMode mode : {DriveMode::lees_edwards, DriveMode::walls, DriveMode::stress_walls}) {
+    INFO("mode " << mode_name(mode));
     Scene sc = tiny(mode);
     sc.forcing.mode = ForcingMode::bulk;
     sc.forcing.V = 1e-2;  // = Δ: R_ext ~ 1, a forcing the run cannot miss

@@ -106,6 +106,16 @@ TEST_CASE("every physics key separates families, swept and protocol keys do not"
     other.strings["drive.control"] = "volume";
     CHECK(n_families({base, other}) == 1);
   }
+  {  // the [stress] schedule is read by "stress-walls" only: another value, or a file written
+     // before the keys existed, pools with walls runs; under stress-walls it separates
+    auto with = base, other = base;
+    with.numbers["stress.mu_max"] = 0.5;
+    other.numbers["stress.mu_max"] = 0.4;
+    CHECK(n_families({base, with, other}) == 1);
+    auto sw = with, sw_other = other;
+    sw.strings["drive.mode"] = sw_other.strings["drive.mode"] = "stress-walls";
+    CHECK(n_families({sw, sw_other}) == 2);
+  }
   const std::vector<std::pair<std::string, double>> free{
       {"drive.inertial_number", 1e-2}, {"contact.delta", 1e-3}, {"particles.seed", 7}, {"run.threads", 2},
       {"run.skin", 0.3}, {"run.strain_measure", 10}, {"measure.pdf_bins", 96}, {"prepare.tolerance", 0.001},

@@ -16,6 +16,7 @@
 #include "gouge/dem/observe/sliding_velocity.hpp"
 #include "gouge/dem/observe/snapshots.hpp"
 #include "gouge/dem/observe/strain_clock.hpp"
+#include "gouge/dem/observe/stress_schedule.hpp"
 #include "gouge/dem/observe/stress.hpp"
 #include "gouge/dem/observe/velocity_profile.hpp"
 #include "gouge/dem/observe/wall_gap.hpp"
@@ -25,6 +26,18 @@ namespace gouge::dem {
 
 Observers make_observers(const Scene& sc, const ObservedRun& run) {
   const MeasureConfig& M = sc.measure;
+  if (sc.drive.mode == DriveMode::stress_walls) {
+    // the stress schedule: its series and flow events, and the structure along it (no γ̇ is
+    // imposed, so nothing normalised by it: no L_T, R, P(x), profile; docs/schema.md)
+    Observers o;
+    o.add(std::make_unique<StrainClock>());
+    o.add(std::make_unique<StressSchedule>(sc.stress.I_threshold, sc.stress.persist, sc.stress.I_max));
+    if (M.structure) o.add(std::make_unique<PackingFraction>(run.disk_area));
+    if (M.structure) o.add(std::make_unique<Coordination>());
+    if (M.chi) o.add(std::make_unique<SlidingFraction>());
+    o.add(std::make_unique<ContactCount>());
+    return o;
+  }
   const bool walls = run.walls;
   const bool pressure_le = !walls && sc.drive.control == Control::pressure;
   const bool p_measured = !walls && sc.drive.control == Control::volume;  // LE at imposed volume

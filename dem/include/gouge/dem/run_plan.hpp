@@ -31,7 +31,7 @@ struct RunPlan {
   std::int64_t steps_transient = 0;
   std::int64_t steps_per_sample = 0;
   std::int64_t samples = 0;
-  std::int64_t steps_measure = 0;         // steps_per_sample · samples
+  std::int64_t steps_measure = 0;         // steps_per_sample · samples (stress-walls: the schedule's steps)
   double particle_steps = 0;              // n · (steps_transient + steps_measure), shear only
   // CPU seconds of the shear at reference_particle_steps_per_second (one core).
   double estimated_seconds() const { return particle_steps / reference_particle_steps_per_second; }
@@ -49,5 +49,10 @@ std::string divergence_remedy(DivergenceCause cause, const Scene& scene);
 // (no measured steps or strain, a non-finite or non-positive I, a non-finite μ), so no
 // summary is printed or written from it.
 void require_measured(const RunOutput& out);
+
+// The same for a stress-controlled run (drive.mode = "stress-walls"), whose wall may never move
+// (μ_app below yield is a result, not a failure): throws NumericalError without samples or
+// with a non-finite I or μ_app.
+void require_sampled(const RunOutput& out);
 
 }  // namespace gouge::dem

@@ -9,7 +9,7 @@
 namespace gouge::dem {
 
 enum class Polydispersity { bidisperse, uniform };
-enum class DriveMode { walls, lees_edwards };
+enum class DriveMode { walls, lees_edwards, stress_walls };
 enum class Control { pressure, volume };  // Lees–Edwards: barostat on L_y, or fixed φ
 
 struct ParticlesConfig {
@@ -34,6 +34,23 @@ struct DriveConfig {
   double aspect = 1.0;             // walls: height/width of the flowing layer at preparation
   double wall_mass = 1.0;          // walls: top-wall mass in units of the summed mass of its disks
   double barostat_tau = 1.0;       // lees-edwards + pressure: L_y relaxation time [D̄ sqrt(ρ/p)]
+};
+
+// drive.mode = "stress-walls": the schedule of the applied friction μ_app = σ_xy/p on the top
+// wall (boundary/stress_walls.hpp) and the detection of flow start and stop
+// (observe/flow_events.hpp). Times in t_0 = D̄ sqrt(ρ/p), rates in 1/t_0.
+struct StressConfig {
+  double mu_initial = 0.0;         // μ_app at the start of the first ramp up
+  double mu_max = 0.5;             // top of the ramp up
+  double rate_up = 1e-3;           // dμ_app/dt of the ramp up [1/t_0]
+  double hold = 0;                 // time held at mu_max [t_0]
+  double mu_final = 0.1;           // end of the ramp down
+  double rate_down = 1e-3;         // |dμ_app/dt| of the ramp down [1/t_0]
+  double sample_every = 1.0;       // time between samples [t_0]
+  double I_threshold = 1e-3;       // I above it: flowing (detection of μ_start, μ_stop)
+  int persist = 5;                 // samples an event must persist to count
+  double I_max = 0.5;              // runaway guard: I beyond it ends the ramp up / hold
+  int cycles = 1;                  // up–hold–down cycles (later ones ramp up from mu_final)
 };
 
 struct PrepareConfig {
@@ -84,6 +101,7 @@ struct Scene {
   ParticlesConfig particles;
   ContactConfig contact;
   DriveConfig drive;
+  StressConfig stress;
   PrepareConfig prepare;
   RunConfig run;
   MeasureConfig measure;

@@ -1,6 +1,7 @@
 #pragma once
 // Random bulk forcing: external vibration applied to every free disk (docs/dem.md, "External
-// noise"), a decorator over any drive: Forced<RoughWalls>, Forced<LeesEdwards>.
+// noise"), a decorator over any drive: Forced<RoughWalls>, Forced<LeesEdwards>, Forced<StressWalls>
+// (there the forcing starts with the stress schedule, begin_stress).
 //
 // Each free disk a carries a body force F_a = (F_x, F_y) (RunState::fx_ext, fy_ext, which the
 // force loop adds to the contact forces), each component an Ornstein–Uhlenbeck process of
@@ -109,6 +110,13 @@ struct Forced : Base {
   }
   void begin_shear(RunState& s, double I) {
     Base::begin_shear(s, I);
+    forcing.start(s);
+  }
+  // stress-controlled walls: the forcing starts with the stress schedule
+  void begin_stress(RunState& s)
+    requires requires(Base b) { b.begin_stress(s); }
+  {
+    Base::begin_stress(s);
     forcing.start(s);
   }
   void begin_step(RunState& s, double dt) {

@@ -36,13 +36,14 @@ struct Placement {
 };
 
 template <class D>
-concept Drive = requires(D d, RunState& s, const RunState& cs, double dt, double r_cut, std::vector<double>& vpy) {
+concept Drive = requires(D d, RunState& s, const RunState& cs, double dt, double r_cut, std::vector<double>& vpx,
+                         std::vector<double>& vpy) {
   { D::periodic_y } -> std::convertible_to<bool>;   // Lees–Edwards images in y
   { D::needs_virial } -> std::convertible_to<bool>; // force loop must sum σ_xx, σ_yy every step
   d.begin_step(s, dt);                      // before the first half kick
   d.after_half_kick(s, dt);                 // drive-controlled velocities at t + dt/2
   d.after_drift(s, dt, r_cut);              // box motion, barostat; adds to s.affine_budget
-  d.predict(cs, dt, vpy);                   // predicted v_y(t+dt) of drive-controlled disks
+  d.predict(cs, dt, vpx, vpy);              // predicted v(t+dt) of drive-controlled disks
   d.end_step(s, dt);                        // after the force evaluation and final kick
   d.wrap(s);                                // into the primary box, before a rebuild
   { d.flow(cs) } -> std::same_as<AffineFlow>;

@@ -8,9 +8,11 @@
 #include "gouge/dem/boundary/bulk_forcing.hpp"
 #include "gouge/dem/boundary/lees_edwards.hpp"
 #include "gouge/dem/boundary/rough_walls.hpp"
+#include "gouge/dem/boundary/stress_walls.hpp"
 
 namespace gouge::dem {
 
-using AnyDrive = std::variant<RoughWalls, LeesEdwards, Forced<RoughWalls>, Forced<LeesEdwards>>;
+using AnyDrive = std::variant<RoughWalls, LeesEdwards, StressWalls, Forced<RoughWalls>, Forced<LeesEdwards>,
+                               Forced<StressWalls>>;
 
 }  // namespace gouge::dem

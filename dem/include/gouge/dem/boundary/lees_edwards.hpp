@@ -81,7 +81,7 @@ struct LeesEdwards {
 
   void begin_step(RunState&, double) const {}
   void after_half_kick(RunState&, double) const {}
-  void predict(const RunState&, double, std::vector<double>&) const {}
+  void predict(const RunState&, double, std::vector<double>&, std::vector<double>&) const {}
   void end_step(RunState&, double) const {}
   void check(const RunState&) const {}  // the guard's part of the drive: nothing beyond the step's
 

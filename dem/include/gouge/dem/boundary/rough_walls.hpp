@@ -97,7 +97,7 @@ struct RoughWalls {
     s.affine_budget += std::abs(s.gammadot) * dt * r_cut;
   }
   // Predicted V_y(t+dt) of the top wall for the dashpots (velocity Verlet with the old force).
-  void predict(const RunState& s, double dt, std::vector<double>& vpy) const {
+  void predict(const RunState& s, double dt, std::vector<double>&, std::vector<double>& vpy) const {
     const double v = top_vy + 0.5 * dt * wall_accel(s);
     for (int a = top_begin(s); a < s.n_total(); ++a) vpy[a] = v;
   }

@@ -110,7 +110,7 @@ class Simulation {
     const auto t2 = clock::now();
     if constexpr (damped || Sample) {
       predict_range(0, n);
-      drive_.predict(s, dt, vpy_);
+      drive_.predict(s, dt, vpx_, vpy_);
     }
     surface_speeds(0, n);
     compute_forces<Sample>(sample);
@@ -177,7 +177,7 @@ class Simulation {
     AffineFlow u, u1;              // written by thread 0, read by all after a barrier
     auto list_ready = [&] {        // thread 0, once the list is valid for this step
       t2 = clock::now();
-      if constexpr (damped || Sample) drive_.predict(s, dt, vpy_);
+      if constexpr (damped || Sample) drive_.predict(s, dt, vpx_, vpy_);
       u1 = drive_.flow(s);
     };
     const bool full_team = team_.run([&](int t, ThreadTeam::Slot& mine, SpinBarrier& barrier) {

@@ -26,6 +26,18 @@
 
 namespace gouge::dem {
 
+// What the stress-controlled drive reports at a sample (drive.mode = "stress-walls",
+// boundary/stress_walls.hpp; the other drives report none).
+struct StressReading {
+  int cycle = 0;             // up–hold–down cycle, from 0
+  int phase = 0;             // schedule phase: 0 ramp up, 1 hold, 2 ramp down
+  double mu_app = 0;         // applied friction σ_xy/p on the top wall at the sample step
+  double I = 0;              // mean V_x/H over the interval since the last sample (the wall's travel)
+  double I_now = 0;          // V_x/H at the sample step
+  double sigma_xy_wall = 0;  // mean wall stresses over the interval (observe/wall_stress.hpp) [p]
+  double sigma_yy_wall = 0;
+};
+
 // One sample step as an observer sees it.
 struct Sample {
   const RunState& state;
@@ -34,6 +46,7 @@ struct Sample {
   ImageGeometry geometry;         // the drive's periodic images at this step (snapshots map contacts to them)
   double strain = 0, time = 0;    // since the start of the measurement [1], [D̄ sqrt(ρ/p)]
   int block = 0;                  // index of the block (of measure.blocks) the sample falls in
+  const StressReading* stress = nullptr;  // stress-controlled walls only
 };
 
 // What a summary may depend on beyond an observer's own accumulator.

@@ -26,7 +26,8 @@ struct ObservedRun {
 class Observers {
  public:
   void add(std::unique_ptr<Observer> o) { list_.push_back(std::move(o)); }
-  // The one observer every run has: the pressure μ, I and Δ are defined at (also p_ref).
+  // The one observer every rate-controlled run has: the pressure μ, I and Δ are defined at
+  // (also p_ref). A stress-controlled run has none (p_ref = 1, the imposed p).
   void add_shear_pressure(std::unique_ptr<ShearPressure> o) {
     shear_pressure_ = o.get();
     list_.push_back(std::move(o));
@@ -54,9 +55,11 @@ class Observers {
   void summarise(int blocks, RunOutput& out) const {
     SummaryContext c;
     c.blocks = blocks;
-    c.p_shear = shear_pressure_->values();
-    c.p_ref_measured = shear_pressure_->p_ref_measured();
-    c.p_ref = shear_pressure_->p_ref(blocks);
+    if (shear_pressure_) {
+      c.p_shear = shear_pressure_->values();
+      c.p_ref_measured = shear_pressure_->p_ref_measured();
+      c.p_ref = shear_pressure_->p_ref(blocks);
+    }
     out.info.p_ref = c.p_ref;
     out.info.p_ref_measured = c.p_ref_measured;
     for (const auto& o : list_) o->summarise(c, out);
