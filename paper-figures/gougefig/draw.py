@@ -213,20 +213,45 @@ def comparison(rep, symbol, family=None):
     return None
 
 
-def comp_sentence(c, name, paper_note=""):
+def report_reasons(rep, *words, limit=2):
+    """The report's notes that mention any of `words` (why an estimate is missing), shortened:
+    the first `limit` distinct ones and how many more there are."""
+    notes = [n for n in (rep or {}).get("notes", []) if any(w in n for w in words)]
+    seen = []
+    for n in notes:
+        if n not in seen:
+            seen.append(n)
+    if not seen:
+        return ""
+    more = f" (and {len(seen) - limit} more)" if len(seen) > limit else ""
+    return " (the report: " + "; ".join(seen[:limit]) + more + ")"
+
+
+def failed_fits(rep):
+    """Why Eq. A.1 fits are missing: 'N = 32: <status>' for every fit of the report that did not
+    converge, and the report's notes on the fits it did not attempt."""
+    failed = ", ".join(f"N = {f['N']:g}: {f['status']}" for f in (rep or {}).get("chi_form", []) if f.get("status") != "ok")
+    return (failed + report_reasons(rep, "Eq. A.1) not fitted")).strip()
+
+
+def comp_sentence(c, name, paper_note="", why=""):
     if not c:
-        return f"{name}: not measured by gouge report on this sweep"
+        return f"{name}: not measured by gouge report on this sweep{why}"
     s = f"{name} = {fmt_pm(c['value'], c['error'])}"
-    if c.get("ci95"):
-        s += f" (95% [{c['ci95']['lo']:.3g}, {c['ci95']['hi']:.3g}])"
+    ci = c.get("ci95") or {}
+    if ci.get("lo") is not None and ci.get("hi") is not None:  # a NaN bound is written as null
+        s += f" (95% [{ci['lo']:.3g}, {ci['hi']:.3g}])"
+    has_error = c.get("error") is not None and np.isfinite(c["error"]) and c["error"] > 0  # no error: no sigma
     if c.get("theory_theta_default") is not None:
         s += f"; theory {c['theory_theta_default']:.3g}"
-        if c.get("z_theory_default") is not None:
+        if c.get("z_theory_default") is not None and has_error:
             s += f" ({c['z_theory_default']:+.1f} sigma)"
     if c.get("paper") is not None:
         s += f"; paper {c['paper']:.3g}"
-        if c.get("z_paper") is not None:
+        if c.get("z_paper") is not None and has_error:
             s += f" ({c['z_paper']:+.1f} sigma)"
+    if not has_error:
+        s += " (no error: a single fit without an interval)"
     return s + paper_note
 
 
@@ -577,8 +602,10 @@ def fig4a(ctx, ax):
 def fig4b(ctx, ax):
     dmin, data = _pdf_fig(ctx, ax, True)
     rep = ctx.report()
-    v = "; ".join([comp_sentence(comparison(rep, "beta_collapse"), "beta from the collapse of P(x)"),
-                   comp_sentence(comparison(rep, "beta_departure"), "beta from the departure point delta_f")])
+    v = "; ".join([comp_sentence(comparison(rep, "beta_collapse"), "beta from the collapse of P(x)",
+                                 why=report_reasons(rep, "collapse of P(x)")),
+                   comp_sentence(comparison(rep, "beta_departure"), "beta from the departure point delta_f",
+                                 why=report_reasons(rep, "δf", "departure point"))])
     c = comparison(rep, "beta_collapse") or comparison(rep, "beta_departure")
     q = requirement(0.2, c and c["error"], ctx.runs(), "beta = 0.8 (paper) against 0.6 (theory)")
     return dict(data=data, Delta=dmin, requirement=q, verdict=v + "; " + req_sentence(q),
@@ -665,7 +692,8 @@ def figA3b(ctx, ax):
     errs = [f["a_error"][0] / (2 * math.sqrt(f["a"][0])) for f in fits if f["a"][0] > 0 and f["a_error"][0] > 0]
     cc = [math.sqrt(f["a"][0]) for f in fits if f["a"][0] > 0 and f["a_error"][0] > 0]
     q = requirement(min(cc) if cc else math.nan, max(errs) if errs else math.nan, runs, "the plateau chi_c > 0 of every fit")
-    v = (v or "no Eq. A.1 fit converged") + "; " + req_sentence(q)
+    why = failed_fits(rep)
+    v = (v or "no Eq. A.1 fit converged") + (f"; not converged: {why}" if why else "") + "; " + req_sentence(q)
     return dict(data=data, fits=fits, requirement=q, verdict=v,
                 verdict_numbers=dict(fits=[dict(N=f["N"], chi2_per_dof=f["chi2_per_dof"]) for f in fits], **_req_numbers(q)))
 
@@ -697,7 +725,8 @@ def figA4a(ctx, ax):
     ax.legend(fontsize=7)
     rep = ctx.report()
     c = comparison(rep, "alpha_chi_form")
-    v = comp_sentence(c, "alpha of the master curve (Eq. A.1 fit)")
+    v = comp_sentence(c, "alpha of the master curve (Eq. A.1 fit)",
+                      why=f" (Eq. A.1 fits: {failed_fits(rep)})" if failed_fits(rep) else "")
     q = requirement(0.4, c and c["error"], runs, "alpha = 2/5 against 0")
     return dict(data=data, requirement=q, verdict=v + f"; {len(data)} sizes with a converged Eq. A.1 fit; " + req_sentence(q),
                 verdict_numbers=dict(sizes=len(data), **_req_numbers(q)))
@@ -721,7 +750,7 @@ def figA4b(ctx, ax):
         d = e = math.nan
     q = requirement(d, e, ctx.runs(), "the decrease of chi_c from the smallest to the largest N")
     v = ((", ".join(f"N = {r['N']:g}: chi_c = {r['chi_c']:.3g} (95% [{r['lo']:.3g}, {r['hi']:.3g}])" for r in rows)
-          or "no N with a converged Eq. A.1 fit")
+          or "no N with a converged Eq. A.1 fit" + (f" ({failed_fits(ctx.report())})" if failed_fits(ctx.report()) else ""))
          + f"; decrease from smallest to largest N {'resolved (95% intervals apart)' if dec else 'not resolved'}; "
          + comp_sentence(c, "decay exponent of chi_c(N)") + "; " + req_sentence(q))
     return dict(data=rows, requirement=q, verdict=v, verdict_numbers=dict(decrease_resolved=bool(dec), **_req_numbers(q)))

@@ -38,9 +38,9 @@ sweeps:
       contact.delta: [1.0e-2]
       drive.inertial_number: [1.0e-3]
   chi_N:                                 # Fig. A.3b, A.4: χ(I) for several N (the paper: Δ = 10^-3.8)
-    - particles.n: [32, 64, 128, 256]
+    - particles.n: [32, 64, 128, 256]       # five I per N: the Eq. A.1 fit has 4 parameters
       contact.delta: [1.0e-3]
-      drive.inertial_number: [3.0e-2, 1.0e-2, 3.0e-3, 1.0e-3]
+      drive.inertial_number: [3.0e-2, 1.0e-2, 3.0e-3, 1.0e-3, 3.0e-4]
   snapshot:                              # the snapshot figure (not in the paper)
     - particles.n: [256]
       contact.delta: [1.0e-3]
