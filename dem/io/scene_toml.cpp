@@ -119,13 +119,18 @@ const std::vector<Key>& key_table() {
         "seed of the random placement (the only random input)");
     // [contact]
     add("contact", "delta", real([](Scene& s) -> double& { return s.contact.delta; }, 0, 0.1, true, false),
-        "Δ = p/k_n: typical contact deflection over D̄; k_n = 1/Δ");
+        "Δ = p/k_n: typical contact deflection over D̄; k_n = 1/Δ (contact.law = \"hertz\": k_h = Δ^{-3/2})");
     add("contact", "mu_p", real([](Scene& s) -> double& { return s.contact.mu_p; }, 0, 10, false, false),
         "Coulomb friction coefficient μ_p, static = dynamic; 0 = frictionless");
     add("contact", "restitution", real([](Scene& s) -> double& { return s.contact.restitution; }, min_restitution(), 1, false, false),
-        "restitution coefficient e of a binary collision; η_n per pair from e and the reduced mass (the lower bound is e of a critically damped non-attractive dashpot)");
+        "restitution coefficient e of a binary collision; η_n per pair from e and the reduced mass (the lower bound is e of a critically damped non-attractive linear dashpot; the Hertz law accepts the same range)");
     add("contact", "kt_over_kn", real([](Scene& s) -> double& { return s.contact.kt_over_kn; }, 0, 10, true, false),
-        "tangential spring stiffness k_t/k_n (Cundall–Strack)");
+        "tangential spring stiffness k_t/k_n (Cundall–Strack); Hertz: k_t = kt_over_kn·dF_N/dh");
+    add("contact", "law",
+        choice<ContactLawKind>([](Scene& s) -> ContactLawKind& { return s.contact.law; },
+                               {{"linear", ContactLawKind::linear}, {"hertz", ContactLawKind::hertz}}),
+        "linear spring–dashpot (the paper's), or Hertz–Mindlin: f_N = k_h h^{3/2} with k_h (ΔD̄)^{3/2} = pD̄, Tsuji "
+        "damping from e, k_t from dF_N/dh (docs/dem.md)");
     // [drive]
     add("drive", "mode",
         choice<DriveMode>([](Scene& s) -> DriveMode& { return s.drive.mode; },

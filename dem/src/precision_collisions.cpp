@@ -9,6 +9,7 @@
 
 #include "gouge/dem/boundary/lees_edwards.hpp"
 #include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/contact/hertz_mindlin.hpp"
 #include "gouge/dem/contact/linear_spring_dashpot.hpp"
 #include "gouge/dem/integrate/velocity_verlet.hpp"
 #include "gouge/dem/precision/work_precision.hpp"
@@ -57,6 +58,54 @@ HeadOn head_on_impl(double restitution, double dt_over_tc, double g0, double del
   out.e = (s.vx[1] - s.vx[0]) / v0;
   out.t_c = t_off - t_on;
   out.t_c_exact = cp.t_c;
+  return out;
+}
+
+template <class Law>
+HeadOn hertz_head_on_impl(double restitution, double dt_over_tc, double onset_phase, double v0, double delta) {
+  const double m = kPi * kR * kR;
+  const auto hp = hertz_contact_parameters(delta, restitution, m, m);
+  const double m_red = 0.5 * m;
+  const double t_c = hertz_contact_time(hp.tau_c, hp.k_h, m_red, v0);
+  const double dt = dt_over_tc * t_c;
+  const double g0 = v0 * dt * (2 + onset_phase);  // touching after 2 + onset_phase steps
+  RunState s = make_state({5.0, 5.0 + 2 * kR + g0}, {5.0, 5.0}, {kR, kR}, 20.0);
+  s.vx = {0.5 * v0, -0.5 * v0};
+  Law law;
+  law.k_h = hp.k_h;
+  law.kt_over_kn = 0.5;
+  law.mu_p = 0;
+  law.dt = dt;
+  Simulation<Law, LeesEdwards> sim(s, law, fixed_box(), hp.zeta, 0.3);
+  sim.initialize();
+  // The end of contact is the zero of the force k_h h^{3/2} + η h^{1/4} ḣ (full-step
+  // velocities), found as the zero of g = k_h h^{5/4} + η ḣ (damped) or of g = h (elastic), each
+  // crossing zero linearly, so linear interpolation is second order (the force itself vanishes
+  // as a power and would not be).
+  auto g_end = [&] {
+    const double h = 2 * kR - (s.x[1] - s.x[0]);
+    const double hdot = s.vx[0] - s.vx[1];
+    if constexpr (!Law::has_damping) return h;
+    return std::copysign(hp.k_h * std::pow(std::abs(h), 1.25), h) + hp.eta * hdot;
+  };
+  double t_on = -1, t_off = -1;
+  double h_prev = 2 * kR - (s.x[1] - s.x[0]), g_prev = -1, t_prev = 0;
+  const double t_end = g0 / v0 + 3 * t_c;
+  HeadOn out;
+  while (s.time < t_end) {
+    sim.template step<false>();
+    ++out.steps;
+    const double h = 2 * kR - (s.x[1] - s.x[0]);
+    const double g = g_end();
+    if (t_on < 0 && h > 0) t_on = t_prev + dt * (-h_prev) / (h - h_prev);
+    if (t_on > 0 && t_off < 0 && g_prev > 0 && g <= 0) t_off = t_prev + dt * g_prev / (g_prev - g);
+    h_prev = h;
+    g_prev = t_on > 0 ? g : -1;
+    t_prev = s.time;
+  }
+  out.e = (s.vx[1] - s.vx[0]) / v0;
+  out.t_c = t_off - t_on;
+  out.t_c_exact = t_c;
   return out;
 }
 
@@ -114,6 +163,11 @@ Oblique oblique_impl(double restitution, double mu, double vt_over_vn, double dt
 HeadOn head_on(double restitution, double dt_over_tc, double g0, double delta) {
   if (restitution < 1) return head_on_impl<FrictionalDamped>(restitution, dt_over_tc, g0, delta);
   return head_on_impl<FrictionlessElastic>(restitution, dt_over_tc, g0, delta);
+}
+
+HeadOn hertz_head_on(double restitution, double dt_over_tc, double onset_phase, double v0, double delta) {
+  if (restitution < 1) return hertz_head_on_impl<HertzFrictionlessDamped>(restitution, dt_over_tc, onset_phase, v0, delta);
+  return hertz_head_on_impl<HertzFrictionlessElastic>(restitution, dt_over_tc, onset_phase, v0, delta);
 }
 
 Oblique oblique(double restitution, double mu_p, double vt_over_vn, double dt_over_tc, double g0, double delta) {

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/contact/scene_contact.hpp"
 #include "gouge/dem/prepare/placement.hpp"
 #include "gouge/support/error.hpp"
 
@@ -57,7 +57,7 @@ RunPlan plan_run(const Scene& sc) {
   const std::vector<double> d = disk_diameters(sc.particles.n, sc.particles.size_ratio, sc.particles.polydispersity);
   const double d_small = *std::min_element(d.begin(), d.end());
   const double m_small = std::numbers::pi * d_small * d_small / 4;
-  plan.t_c = normal_contact_parameters(sc.contact.delta, sc.contact.restitution, m_small, m_small).t_c;
+  plan.t_c = scene_contact(sc.contact, m_small).t_c;
   plan.dt = sc.run.dt_over_tc * plan.t_c;
   if (sc.drive.mode == DriveMode::stress_walls) return plan_stress(sc, plan);
   const double I = sc.drive.inertial_number;

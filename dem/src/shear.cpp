@@ -1,6 +1,6 @@
 // run_shear: preparation (placement, compression), transient shear, sampled measurement.
 // The contact law × drive combination is chosen once here; the instantiated combinations are
-// the 24 listed in dispatch() at the bottom of this file. docs/dem.md describes the protocol.
+// the 48 listed in dispatch() at the bottom of this file. docs/dem.md describes the protocol.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,7 +18,9 @@
 
 #include "gouge/dem/boundary/drives.hpp"
 #include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/contact/hertz_mindlin.hpp"
 #include "gouge/dem/contact/linear_spring_dashpot.hpp"
+#include "gouge/dem/contact/scene_contact.hpp"
 #include "gouge/dem/integrate/velocity_verlet.hpp"
 #include "gouge/dem/io/scene_toml.hpp"
 #include "gouge/dem/observe/contact_sample.hpp"
@@ -37,14 +39,12 @@ void validate_scene(const Scene& sc) {
   // Every key's own range lives once, in the scene key table (io/scene_toml.cpp); here only
   // what a single key's range cannot say.
   io::validate(sc);
-  // The tangential stick mode is stiffer than the normal one when k_t/k_n > 1/2: its blow-up
-  // dt scales as sqrt(k_n/k_t) (docs/work_precision.md, stability limits), so the limit 0.2,
-  // set with a margin ≥ 2 for k_t/k_n = 1/2, shrinks with it.
-  const double dt_max = 0.2 * std::min(1.0, std::sqrt(0.5 / sc.contact.kt_over_kn));
+  const double dt_max = max_dt_over_tc(sc.contact);
   if (sc.run.dt_over_tc > dt_max)
     throw ConfigError("run.dt_over_tc", sc.run.dt_over_tc,
-                      fmt::format("(0, {:.3g}]: 0.2·min(1, sqrt(0.5/contact.kt_over_kn)) (tangential-spring "
-                                  "stability)", dt_max));
+                      fmt::format("(0, {:.3g}]: 0.2·min(1, sqrt(0.5/contact.kt_over_kn)){} (tangential-spring "
+                                  "stability)",
+                                  dt_max, sc.contact.law == ContactLawKind::hertz ? "/1.28 for contact.law = \"hertz\"" : ""));
   (void)plan_run(sc);  // step counts that cannot run, samples shorter than a step
 #if !defined(GOUGE_HAVE_OPENMP)
   if (sc.run.threads != 1) throw ConfigError("run.threads", sc.run.threads, "1 (this build has no OpenMP)");
@@ -59,6 +59,11 @@ double seconds_since(clock_type::time_point t0) {
 }
 
 constexpr double kPi = std::numbers::pi;
+
+template <class Law>
+constexpr bool is_hertz = false;
+template <bool F, bool D>
+constexpr bool is_hertz<HertzMindlin<F, D>> = true;
 
 // Free disks (and, in walls mode, the glued wall disks) of a scene, placed at phi_init.
 Placement build_particles(const Scene& sc, RunState& s) {
@@ -501,12 +506,16 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
   const double free_area = placed.free_area, wall_half_area = placed.wall_half_area;
 
   const double m_small = smallest_free_disk_mass(s);
-  const NormalContactParameters small =
-      normal_contact_parameters(sc.contact.delta, sc.contact.restitution, m_small, m_small);
+  const SceneContact small = scene_contact(sc.contact, m_small);
   const double dt = sc.run.dt_over_tc * small.t_c;
   Law law;
-  law.k_n = small.k_n;
-  law.k_t = sc.contact.kt_over_kn * small.k_n;
+  if constexpr (is_hertz<Law>) {
+    law.k_h = small.k_h;
+    law.kt_over_kn = sc.contact.kt_over_kn;
+  } else {
+    law.k_n = small.k_n;
+    law.k_t = small.k_t;
+  }
   law.mu_p = sc.contact.mu_p;
   law.dt = dt;
 
@@ -514,10 +523,11 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
   RunInfo& info = out.info;
   info.dt = dt;
   info.t_c = small.t_c;
-  info.k_n = law.k_n;
-  info.k_t = law.k_t;
-  info.eta_n_small = small.eta_n;
-  info.Q = small.eta_n > 0 ? std::sqrt(m_small * small.k_n) / small.eta_n : std::numeric_limits<double>::infinity();
+  info.k_n = small.k_n;
+  info.k_t = small.k_t;
+  info.eta_n_small = small.eta_n_small;
+  info.Q = small.eta_n_small > 0 ? std::sqrt(m_small * small.k_n) / small.eta_n_small
+                                 : std::numeric_limits<double>::infinity();
   info.n_wall_disks = s.n_bottom + s.n_top;
 
   DriveT drive = DriveT::for_scene(sc, s, placed);
@@ -549,7 +559,8 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
 
   // ---- the protocol: prepare, transient, measure ----
   Observers observers = make_observers(
-      sc, ObservedRun{walls, Law::has_tangential_history, law.k_n, free_area + wall_half_area, snapshots});
+      sc, ObservedRun{walls, Law::has_tangential_history, small.k_n, free_area + wall_half_area, snapshots,
+                      small.delta_exponent});
   RunContext<Law, DriveT> ctx(sc, progress, info, observers, guard);
   ctx.dt = dt;
   ctx.t_c = small.t_c;
@@ -617,15 +628,21 @@ RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, const Checkp
                        RunState& s, AnyDrive* d) {
   const bool friction = sc.contact.mu_p > 0;
   const bool damped = sc.contact.restitution < 1;
+  if (sc.contact.law == ContactLawKind::hertz) {
+    if (friction && damped) return run_impl<HertzFrictionalDamped, DriveT>(sc, cb, ck, sn, s, d);
+    if (friction) return run_impl<HertzFrictionalElastic, DriveT>(sc, cb, ck, sn, s, d);
+    if (damped) return run_impl<HertzFrictionlessDamped, DriveT>(sc, cb, ck, sn, s, d);
+    return run_impl<HertzFrictionlessElastic, DriveT>(sc, cb, ck, sn, s, d);
+  }
   if (friction && damped) return run_impl<FrictionalDamped, DriveT>(sc, cb, ck, sn, s, d);
   if (friction) return run_impl<FrictionalElastic, DriveT>(sc, cb, ck, sn, s, d);
   if (damped) return run_impl<FrictionlessDamped, DriveT>(sc, cb, ck, sn, s, d);
   return run_impl<FrictionlessElastic, DriveT>(sc, cb, ck, sn, s, d);
 }
 
-// The drive the scene names; the instantiated combinations: {frictional, frictionless} ×
-// {damped, elastic} × {walls, lees-edwards, stress-walls} × {unforced, Forced<…>}. A new drive: one
-// line here.
+// The drive the scene names; the instantiated combinations: {linear, hertz} × {frictional,
+// frictionless} × {damped, elastic} × {walls, lees-edwards, stress-walls} × {unforced,
+// Forced<…>}, 48. A new drive: one line here.
 RunOutput dispatch(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, const SnapshotSink& sn,
                    RunState& s, AnyDrive* d) {
   const bool forced = sc.forcing.mode == ForcingMode::bulk;

@@ -65,8 +65,15 @@ bool mode_unused_key(const RunRecord& run, const std::string& key) {
   return false;
 }
 
+const std::vector<std::pair<std::string, std::string>>& family_implied_keys() {
+  // contact.law (issue 13): every run file written before the key existed used the linear law
+  static const std::vector<std::pair<std::string, std::string>> keys{{"contact.law", "linear"}};
+  return keys;
+}
+
 std::vector<std::pair<std::string, std::string>> family_keys(const RunRecord& run) {
   std::map<std::string, std::string> out;
+  for (const auto& [k, v] : family_implied_keys()) out[k] = v;  // overwritten below if the file has it
   for (const auto& [k, v] : run.numbers)
     if (is_scene_key(k) && !is_free(k) && !mode_unused_key(run, k)) out[k] = exact_text(v);
   for (const auto& [k, v] : run.strings)

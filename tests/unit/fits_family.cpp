@@ -131,6 +131,14 @@ TEST_CASE("every physics key separates families, swept and protocol keys do not"
     other.numbers.erase("contact.kt_over_kn");
     CHECK(n_families({base, other}) == 2);
   }
+  {  // contact.law separates; a file without it (older code) ran the linear law
+    auto linear = base, hertz = base;
+    linear.strings["contact.law"] = "linear";
+    hertz.strings["contact.law"] = "hertz";
+    CHECK(n_families({linear, hertz}) == 2);
+    CHECK(n_families({base, linear}) == 1);
+    CHECK(n_families({base, hertz}) == 2);
+  }
 }
 
 TEST_CASE("family labels name the keys that differ and list every fixed key", "[unit]") {

@@ -57,7 +57,8 @@ Observers make_observers(const Scene& sc, const ObservedRun& run) {
   o.add(std::make_unique<VelocityProfile>(walls, M.profile, M.profile_bins, M.blocks, sc.drive.inertial_number));
   if (sc.snapshot.count > 0 && run.snapshots)
     o.add(std::make_unique<Snapshots>(sc.snapshot.count, plan_run(sc).samples, run.snapshots));
-  o.add_shear_pressure(std::make_unique<ShearPressure>(walls, p_measured, sc.drive.inertial_number, sc.contact.delta, run.k_n));
+  o.add_shear_pressure(std::make_unique<ShearPressure>(walls, p_measured, sc.drive.inertial_number, sc.contact.delta, run.k_n,
+                                                       run.delta_exponent));
   return o;
 }
 

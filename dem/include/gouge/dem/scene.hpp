@@ -11,6 +11,7 @@ namespace gouge::dem {
 enum class Polydispersity { bidisperse, uniform };
 enum class DriveMode { walls, lees_edwards, stress_walls };
 enum class Control { pressure, volume };  // Lees–Edwards: barostat on L_y, or fixed φ
+enum class ContactLawKind { linear, hertz };  // contact/linear_spring_dashpot.hpp, contact/hertz_mindlin.hpp
 
 struct ParticlesConfig {
   int n = 500;                     // number of free disks (walls not counted)
@@ -23,7 +24,8 @@ struct ContactConfig {
   double delta = 1e-3;             // Δ = p/k_n, so k_n = 1/Δ              [p D̄^{d-1}/D̄ ... = 1]
   double mu_p = 0.3;               // Coulomb coefficient, static = dynamic
   double restitution = 0.5;        // e of a binary collision (η_n per pair from e, reduced mass)
-  double kt_over_kn = 0.5;         // tangential (Cundall–Strack) spring stiffness ratio
+  double kt_over_kn = 0.5;         // tangential (Cundall–Strack) spring stiffness ratio (Hertz: to dF_N/dh)
+  ContactLawKind law = ContactLawKind::linear;  // linear spring–dashpot, or Hertz–Mindlin (k_h h*^{3/2} = p D̄, h* = Δ D̄)
 };
 
 struct DriveConfig {

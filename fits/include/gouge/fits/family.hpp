@@ -30,6 +30,11 @@ const std::vector<FreeKey>& family_free_keys();
 // forcing.mode = "none" being the same as a file without them): its default value says nothing.
 bool mode_unused_key(const RunRecord& run, const std::string& key);
 
+// Family keys whose absence from a run file has a known meaning, with that value: a file
+// written before `contact.law` existed ran the linear law, so it is pooled with files that say
+// contact.law = "linear" and kept apart from "hertz" ones (other absent keys: "(absent)").
+const std::vector<std::pair<std::string, std::string>>& family_implied_keys();
+
 // The keys of `run` that separate families, with their values as text ("{:.17g}" for numbers,
 // so equal text means equal value; strings as they are).
 std::vector<std::pair<std::string, std::string>> family_keys(const RunRecord& run);

@@ -32,6 +32,7 @@
 
 #include "gouge/dem/boundary/drive.hpp"
 #include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/contact/scene_contact.hpp"
 #include "gouge/dem/scene.hpp"
 
 namespace gouge::dem {
@@ -100,7 +101,7 @@ struct Forced : Base {
     Forced f;
     static_cast<Base&>(f) = Base::for_scene(sc, s, p);
     const double m_small = smallest_free_disk_mass(s);
-    const double t_c = normal_contact_parameters(sc.contact.delta, sc.contact.restitution, m_small, m_small).t_c;
+    const double t_c = scene_contact(sc.contact, m_small).t_c;  // the run's t_c, either contact law
     f.forcing.correlation_time = sc.forcing.correlation_time_over_tc * t_c;
     f.forcing.amplitude =
         BulkForcing::amplitude_for(sc.forcing.V, f.forcing.correlation_time, mean_free_disk_mass(s), sc.contact.delta);

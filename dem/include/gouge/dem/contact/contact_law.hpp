@@ -2,7 +2,7 @@
 // What the force loop needs from a contact law (HOOMD-style evaluator): the pair's overlap and
 // relative velocities in, the normal and tangential force and the Coulomb-cap flag out. Static
 // traits say which features exist, so absent ones compile away (no tangential history when
-// μ_p = 0, no dashpot when e = 1).
+// μ_p = 0, no dashpot when e = 1). The laws: contact/linear_spring_dashpot.hpp, contact/hertz_mindlin.hpp.
 #include <concepts>
 
 namespace gouge::dem {
@@ -33,6 +33,7 @@ concept ContactLaw = requires(const C law, const PairState& s, double& xi) {
   { C::has_damping } -> std::convertible_to<bool>;
   { law(s, xi) } noexcept -> std::same_as<ContactForce>;
   { law.mu_p } -> std::convertible_to<double>;
+  { law.pair_eta(0.0, 1.0) } -> std::convertible_to<double>;  // the pair's damping from ζ and its reduced mass
 };
 
 }  // namespace gouge::dem

@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "gouge/dem/contact/contact_law.hpp"
+#include "gouge/dem/contact/contact_parameters.hpp"
 
 namespace gouge::dem {
 
@@ -30,6 +31,10 @@ struct LinearSpringDashpot {
   double k_t = 0;   // [p]
   double mu_p = 0;  // Coulomb coefficient
   double dt = 0;    // [D̄ sqrt(ρ/p)]
+
+  // The pair's η_n = 2ζ sqrt(m k_n) from the damping ratio ζ and the reduced mass m (stored per
+  // pair by the list builder).
+  double pair_eta(double zeta, double reduced_mass) const { return eta_n_of(zeta, k_n, reduced_mass); }
 
   ContactForce operator()(const PairState& s, double& xi) const noexcept {
     // Selects instead of branches, so a loop over pairs can be vectorised (integrate/).

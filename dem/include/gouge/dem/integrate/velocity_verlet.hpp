@@ -47,7 +47,8 @@ class Simulation {
   static constexpr bool damped = Contact::has_damping;
   using Forces = ForceLoop<Contact, DriveT>;
 
-  // zeta: damping ratio from contact.restitution (η_n per pair from it and the reduced mass).
+  // zeta: damping ratio from contact.restitution (η_n per pair from it and the reduced mass,
+  // Contact::pair_eta; the Hertz law's ζ is c/2, contact/hertz_parameters.hpp).
   // threads > 1 needs a build with OpenMP (GOUGE_HAVE_OPENMP); the results are bit-identical
   // for every thread count (steps_threaded).
   Simulation(RunState& state, Contact law, DriveT drive, double zeta, double skin, int threads = 1)
@@ -311,7 +312,7 @@ class Simulation {
     auto eta_of = [this, &s](int i, int j) {
       if constexpr (!damped) return 0.0;
       const double m = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
-      return eta_n_of(zeta_, law_.k_n, m);
+      return law_.pair_eta(zeta_, m);
     };
     BuildOptions opt;
     opt.skin = skin_;

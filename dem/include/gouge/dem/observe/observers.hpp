@@ -21,6 +21,7 @@ struct ObservedRun {
   double k_n = 0;           // [p]
   double disk_area = 0;     // Σ π r² of the free disks + half that of the wall disks [D̄²]
   SnapshotSink snapshots;   // where snapshot.count snapshots go (none taken without one)
+  double delta_exponent = 1;  // Δ_eff = Δ (⟨p⟩/p)^a: 1 linear law, 2/3 Hertz (contact/scene_contact.hpp)
 };
 
 class Observers {

@@ -38,6 +38,13 @@ struct HeadOn {
 };
 HeadOn head_on(double restitution, double dt_over_tc, double g0, double delta = 1e-3);
 
+// The same head-on collision under the Hertz law (contact/hertz_mindlin.hpp) at relative speed
+// v0, frictionless: dt = dt_over_tc·t_c(v0), the law's own collision time at that speed, so a
+// fraction resolves every speed alike; the surfaces touch 2 + onset_phase steps after the start
+// (onset_phase ∈ [0, 1) sets where in a step); t_c_exact = τ_c(c)(m²/(k_h² v0))^{1/5} (Eq. H1,
+// H2 of contact/hertz_parameters.hpp).
+HeadOn hertz_head_on(double restitution, double dt_over_tc, double onset_phase, double v0, double delta = 1e-3);
+
 // Oblique collision of two small disks, approach speed 0.01, tangential speed
 // vt_over_vn·0.01 (contact-point velocity), aligned along x at touch. beta = g_t'/g_t of the
 // contact points after/before the contact.
