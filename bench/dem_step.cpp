@@ -8,6 +8,8 @@
 //                (e.g. a μ_p = 0 scene run by the frictional law with μ_p = 0, and by the
 //                frictionless one), so the ratio is the specialisation's own speed-up
 //   BM_walls     the walls drive (its own scene)
+//   BM_law_*     the linear and the Hertz–Mindlin law (contact.law) on the same prepared state,
+//                same dt (the linear law's t_c/50): the law's own cost per step
 //   BM_sample    a sample step (all [measure] switches on) against a plain step
 //   BM_skin      Verlet skin scan (argument: skin in 1/100 D̄)
 //   BM_sort      spatial re-sorting at every rebuild (so also at the start) against none (arguments: N, 1 or 0)
@@ -29,6 +31,7 @@
 #include "gouge/dem/boundary/lees_edwards.hpp"
 #include "gouge/dem/boundary/rough_walls.hpp"
 #include "gouge/dem/contact/contact_parameters.hpp"
+#include "gouge/dem/contact/hertz_mindlin.hpp"
 #include "gouge/dem/contact/linear_spring_dashpot.hpp"
 #include "gouge/dem/integrate/velocity_verlet.hpp"
 #include "gouge/dem/shear_state.hpp"
@@ -85,14 +88,22 @@ Simulation<Law, DriveT> make_simulation(RunState& s, const Setup& u) {
   const double m = std::numbers::pi * d_small * d_small / 4;
   const auto cp = normal_contact_parameters(1e-3, u.e, m, m);
   Law law;
-  law.k_n = cp.k_n;
-  law.k_t = 0.5 * cp.k_n;
+  double zeta = cp.zeta;
+  if constexpr (requires { law.k_h; }) {
+    const auto hp = hertz_contact_parameters(1e-3, u.e, m, m);
+    law.k_h = hp.k_h;
+    law.kt_over_kn = 0.5;
+    zeta = hp.zeta;
+  } else {
+    law.k_n = cp.k_n;
+    law.k_t = 0.5 * cp.k_n;
+  }
   law.mu_p = u.mu_p;
   law.dt = 0.02 * cp.t_c;
   DriveT drive;
   if constexpr (std::is_same_v<DriveT, RoughWalls>) drive.inertial_number = 0.012;
   else drive.control = LeesEdwards::BoxControl::fixed;
-  Simulation<Law, DriveT> sim(s, law, drive, cp.zeta, u.skin, u.threads);
+  Simulation<Law, DriveT> sim(s, law, drive, zeta, u.skin, u.threads);
   sim.set_sort_every(u.sort_every > 0 ? 1 : 0);  // re-sorting runs start in cell order (as run_shear)
   sim.initialize();
   sim.set_sort_every(u.sort_every);
@@ -152,6 +163,8 @@ void BM_spec_mu0e1_frictionless_elastic(benchmark::State& st) {
 void BM_walls(benchmark::State& st) {
   time_steps<FrictionalDamped, RoughWalls>(st, {.mode = DriveMode::walls});
 }
+void BM_law_linear(benchmark::State& st) { time_steps<FrictionalDamped, LeesEdwards>(st, {}); }
+void BM_law_hertz(benchmark::State& st) { time_steps<HertzFrictionalDamped, LeesEdwards>(st, {}); }
 void BM_sample_off(benchmark::State& st) { time_steps<FrictionalDamped, LeesEdwards>(st, {}); }
 void BM_sample_on(benchmark::State& st) { time_steps<FrictionalDamped, LeesEdwards>(st, {.sample = true}); }
 void BM_skin(benchmark::State& st) {
@@ -195,6 +208,8 @@ BENCHMARK(BM_spec_e1_elastic)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spec_mu0e1_general)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spec_mu0e1_frictionless_elastic)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_walls)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_law_linear)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_law_hertz)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sample_off)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sample_on)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_skin)->ArgsProduct({{1000}, {10, 15, 20, 30, 40}})->Unit(benchmark::kMicrosecond);

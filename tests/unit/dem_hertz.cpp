@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "dem_helpers.hpp"
 #include "gouge/dem/contact/hertz_mindlin.hpp"
 #include "gouge/dem/contact/hertz_parameters.hpp"
 #include "gouge/dem/contact/scene_contact.hpp"
@@ -136,4 +137,52 @@ TEST_CASE("scene key contact.law: linear by default, hertz, anything else an err
   }
   CHECK(msg.find("contact.law") != std::string::npos);
   CHECK(msg.find("\"linear\" \"hertz\"") != std::string::npos);
+}
+
+namespace {
+// The dense sheared gas of dem_helpers.hpp (onsets and fast pairs every step) under the Hertz
+// law with friction and damping, dt = t_c/50 of the run's definition.
+using HertzGasSim = Simulation<HertzFrictionalDamped, LeesEdwards>;
+HertzGasSim hertz_gas_sim(RunState& s, int threads) {
+  const double delta = 1e-3, m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
+  const auto hp = hertz_contact_parameters(delta, 0.5, m, m);
+  HertzFrictionalDamped law;
+  law.k_h = hp.k_h;
+  law.kt_over_kn = 0.5;
+  law.mu_p = 0.3;
+  law.dt = hp.t_c / 50;
+  return HertzGasSim(s, law, fixed_box(), hp.zeta, 0.3, threads);
+}
+}  // namespace
+
+TEST_CASE("Hertz law: plain (vector), sampled (scalar) and threaded steps give the same bits", "[unit][dem]") {
+  // The vector pair loop evaluates the law with in_contact = 1 and hands onset pairs to the
+  // scalar form; sample steps take the scalar loop for every pair; threads store and gather.
+  RunState s1 = testing::dense_gas(5), s2 = s1, s3 = s1;
+  HertzGasSim a = hertz_gas_sim(s1, 1), b = hertz_gas_sim(s2, 1);
+#if defined(GOUGE_HAVE_OPENMP)
+  HertzGasSim c = hertz_gas_sim(s3, 2);
+#else
+  HertzGasSim c = hertz_gas_sim(s3, 1);
+#endif
+  a.initialize();
+  b.initialize();
+  c.initialize();
+  ContactSample cs;
+  for (int k = 0; k < 300; ++k) {
+    a.step<false>();
+    cs.reset();
+    b.step<true>(&cs);
+  }
+  c.advance(300);
+  CHECK(cs.n_contacts > 0);
+  for (const RunState* t : {&s2, &s3}) {
+    CHECK(t->x == s1.x);
+    CHECK(t->vx == s1.vx);
+    CHECK(t->omega == s1.omega);
+    CHECK(t->pairs.xi == s1.pairs.xi);
+  }
+  bool moved = false;
+  for (double xi : s1.pairs.xi) moved = moved || xi != 0;
+  CHECK(moved);  // springs were loaded: the frictional path ran
 }

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "gouge/dem/contact/hertz_parameters.hpp"
@@ -81,6 +82,23 @@ TEST_CASE("Hertz damped collision: e is the requested one at every impact speed 
       CHECK(w.e <= 5e-5);
       CHECK(w.t <= 2.5e-5);
     }
+  }
+}
+
+TEST_CASE("Hertz damped collision at a run's fixed dt = t_c/50: e within the second-order error at every speed",
+          "[validation][dem]") {
+  // A run's dt is a fraction of t_c at the reference speed v* (hertz_parameters.hpp); a
+  // collision at v is resolved by dt/t_c(v) = (1/50)(v/v*)^{1/5}: 0.014 at v = 0.01, 0.036 at v = 1.
+  const double m = std::numbers::pi * std::pow(0.5 / 1.2, 2);
+  const double e = 0.5;
+  const auto hp = hertz_contact_parameters(kDelta, e, m, m);
+  const double dt = hp.t_c / 50;
+  for (double v : kSpeeds) {
+    const double f = dt / hertz_contact_time(hp.tau_c, hp.k_h, 0.5 * m, v);
+    const Worst w = worst_over_phases(e, f, v);
+    INFO("v = " << v << ": dt/t_c(v) = " << f << ", |de| = " << w.e << ", |dt_c/t_c| = " << w.t);
+    CHECK(w.e <= 2.0 * f * f);  // the convergence test's measured constant 1.5
+    CHECK(w.t <= 1.0 * f * f);  // measured 0.69
   }
 }
 
