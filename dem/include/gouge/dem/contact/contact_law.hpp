@@ -3,6 +3,7 @@
 // relative velocities in, the normal and tangential force and the Coulomb-cap flag out. Static
 // traits say which features exist, so absent ones compile away (no tangential history when
 // μ_p = 0, no dashpot when e = 1). The laws: contact/linear_spring_dashpot.hpp, contact/hertz_mindlin.hpp.
+#include <cmath>
 #include <concepts>
 
 namespace gouge::dem {
@@ -26,6 +27,22 @@ struct ContactForce {
   double f_t = 0;        // tangential force on i along t [p D̄]
   bool sliding = false;  // the Coulomb cap was applied in this evaluation (frictionless: always)
 };
+
+// The Cundall–Strack tangential spring with the Coulomb cap, shared by every law (static =
+// dynamic): ξ ← ξ + g_t dt (the part of the step in contact), f_T = −k_t ξ; if |f_T| > μ_p f_N
+// the force is capped and ξ = −f_T/k_t. Sets f.f_t and f.sliding (the cap's own decision, strict
+// >) from f.f_n; selects, not branches, so the pair loop vectorises. k_t is the law's stiffness
+// at this overlap (constant for the linear law, ∝ h^{1/2} for Hertz–Mindlin).
+[[gnu::always_inline]] inline void coulomb_capped_spring(ContactForce& f, double& xi, const PairState& s, double k_t,
+                                                         double mu_p, double dt) noexcept {
+  const double xi_trial = xi + s.g_t * (s.in_contact * dt);
+  const double ft = -k_t * xi_trial;
+  const double cap = mu_p * f.f_n;
+  const double ft_cap = std::copysign(cap, ft);
+  f.sliding = std::abs(ft) > cap;  // false when k_t = 0 and f_n = 0: a 0/0 below is then discarded
+  f.f_t = f.sliding ? ft_cap : ft;
+  xi = f.sliding ? -ft_cap / k_t : xi_trial;
+}
 
 template <class C>
 concept ContactLaw = requires(const C law, const PairState& s, double& xi) {

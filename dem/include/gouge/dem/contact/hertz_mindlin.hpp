@@ -56,13 +56,7 @@ struct HertzMindlin {
     f.f_n = fn < 0 ? 0.0 : fn;
     if constexpr (Frictional) {
       const double k_t = (1.5 * kt_over_kn * k_h) * sh;
-      const double xi_trial = xi + s.g_t * (s.in_contact * dt);
-      const double ft = -k_t * xi_trial;
-      const double cap = mu_p * f.f_n;
-      const double ft_cap = std::copysign(cap, ft);
-      f.sliding = std::abs(ft) > cap;  // false when k_t = 0 (h = 0): a 0/0 below is then discarded
-      f.f_t = f.sliding ? ft_cap : ft;
-      xi = f.sliding ? -ft_cap / k_t : xi_trial;
+      coulomb_capped_spring(f, xi, s, k_t, mu_p, dt);
     } else {
       (void)xi;
       f.sliding = true;  // frictionless: |f_T| = 0 = μ_p f_N, every contact slips freely

@@ -43,13 +43,7 @@ struct LinearSpringDashpot {
     if constexpr (Damped) fn -= s.dashpot_weight * s.eta_n * s.u_n;
     f.f_n = fn < 0 ? 0.0 : fn;
     if constexpr (Frictional) {
-      const double xi_trial = xi + s.g_t * (s.in_contact * dt);
-      const double ft = -k_t * xi_trial;
-      const double cap = mu_p * f.f_n;
-      const double ft_cap = std::copysign(cap, ft);
-      f.sliding = std::abs(ft) > cap;
-      f.f_t = f.sliding ? ft_cap : ft;
-      xi = f.sliding ? -ft_cap / k_t : xi_trial;
+      coulomb_capped_spring(f, xi, s, k_t, mu_p, dt);
     } else {
       (void)xi;
       f.sliding = true;  // frictionless: |f_T| = 0 = μ_p f_N, every contact slips freely
