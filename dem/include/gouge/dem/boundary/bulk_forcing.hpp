@@ -31,7 +31,6 @@
 #include <random>
 
 #include "gouge/dem/boundary/drive.hpp"
-#include "gouge/dem/contact/contact_parameters.hpp"
 #include "gouge/dem/contact/scene_contact.hpp"
 #include "gouge/dem/scene.hpp"
 
