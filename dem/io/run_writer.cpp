@@ -63,6 +63,14 @@ void write_run(const std::string& path, const Scene& scene, const RunOutput& out
       h5::set_attr(info, "forcing_correlation_time", i.forcing_correlation_time);
       h5::set_attr(info, "forcing_energy_per_grain", i.forcing_energy_per_grain);
     }
+    if (i.vibrated) {
+      h5::set_attr(info, "forcing_wall_amplitude", i.wall_amplitude);
+      h5::set_attr(info, "forcing_wall_omega", i.wall_omega);
+      h5::set_attr(info, "forcing_wall_omega_tc", i.wall_omega_tc);
+      h5::set_attr(info, "forcing_wall_velocity", i.wall_velocity_amplitude);
+      h5::set_attr(info, "forcing_energy_per_grain", i.forcing_energy_per_grain);
+      h5::set_attr(info, "forcing_V", i.forcing_V);
+    }
     h5::set_attr(info, "p_ref", i.p_ref);
     h5::set_attr(info, "p_ref_source", i.p_ref_measured ? "measured: mean sigma_yy over the measured strain"
                                                         : "imposed: p = 1");

@@ -236,15 +236,23 @@ const std::vector<Key>& key_table() {
     // [forcing]
     add("forcing", "mode",
         choice<ForcingMode>([](Scene& s) -> ForcingMode& { return s.forcing.mode; },
-                            {{"none", ForcingMode::none}, {"bulk", ForcingMode::bulk}}),
-        "external noise from the start of shear: none, or random bulk forcing of every free disk (an "
-        "Ornstein–Uhlenbeck force per disk; docs/dem.md, \"External noise\")");
+                            {{"none", ForcingMode::none}, {"bulk", ForcingMode::bulk}, {"wall", ForcingMode::wall}}),
+        "external noise from the start of shear: none, random bulk forcing of every free disk (an "
+        "Ornstein–Uhlenbeck force per disk), or the bottom wall vibrating vertically (drive.mode \"walls\" or "
+        "\"stress-walls\"); docs/dem.md, \"External noise\"");
     add("forcing", "V", real([](Scene& s) -> double& { return s.forcing.V; }, 0, 1, false, false),
         "the paper's dimensionless noise amplitude V = sqrt(E_e/(k_n D̄²/2)), E_e = m̄ (F0 τ_f/m̄)²/2 the "
         "kinetic energy a free disk gains over one correlation time (bulk only; 0 unless forcing.mode = \"bulk\")");
     add("forcing", "correlation_time_over_tc",
         real([](Scene& s) -> double& { return s.forcing.correlation_time_over_tc; }, 0, 1e6, true, false),
         "correlation time τ_f of the bulk forcing over the binary contact time t_c of two small disks");
+    add("forcing", "amplitude", real([](Scene& s) -> double& { return s.forcing.amplitude; }, 0, 2, false, false),
+        "amplitude A of the bottom wall's vertical vibration y_b0 + A sin(ω t) [D̄] (wall only; > 0 under "
+        "forcing.mode = \"wall\", 0 otherwise)");
+    add("forcing", "omega", real([](Scene& s) -> double& { return s.forcing.omega; }, 0, 1e6, false, false),
+        "angular frequency ω of the bottom wall's vibration [sqrt(p/ρ)/D̄], t counted from the start of shear; "
+        "E_e = m̄ (A ω)²/2, V = A ω sqrt(m̄ Δ) (wall only; > 0 under forcing.mode = \"wall\", 0 otherwise; "
+        "ω·dt ≤ 0.3)");
     return k;
   }();
   return keys;
@@ -375,8 +383,20 @@ void validate(const Scene& scene) {
   if (scene.run.sample_every > scene.run.strain_measure)
     throw ConfigError("run.sample_every", scene.run.sample_every,
                       fmt::format("<= run.strain_measure = {:g}", scene.run.strain_measure));
-  if (scene.forcing.mode == ForcingMode::none && scene.forcing.V != 0)
-    throw ConfigError("forcing.V", scene.forcing.V, "0 unless forcing.mode = \"bulk\"");
+  const ForcingConfig& fc = scene.forcing;
+  if (fc.mode != ForcingMode::bulk && fc.V != 0)
+    throw ConfigError("forcing.V", fc.V, "0 unless forcing.mode = \"bulk\"");
+  if (fc.mode != ForcingMode::wall) {
+    if (fc.amplitude != 0) throw ConfigError("forcing.amplitude", fc.amplitude, "0 unless forcing.mode = \"wall\"");
+    if (fc.omega != 0) throw ConfigError("forcing.omega", fc.omega, "0 unless forcing.mode = \"wall\"");
+  } else {
+    if (scene.drive.mode == DriveMode::lees_edwards)
+      throw ConfigError("forcing.mode", "\"wall\"",
+                        "\"none\" or \"bulk\" under drive.mode = \"lees-edwards\" (no wall to vibrate)");
+    if (!(fc.amplitude > 0))
+      throw ConfigError("forcing.amplitude", fc.amplitude, "(0, 2] under forcing.mode = \"wall\"");
+    if (!(fc.omega > 0)) throw ConfigError("forcing.omega", fc.omega, "(0, 1e+06] under forcing.mode = \"wall\"");
+  }
   if (scene.drive.mode == DriveMode::lees_edwards && scene.drive.control == Control::volume &&
       scene.prepare.phi_init > scene.drive.phi)
     throw ConfigError("prepare.phi_init", scene.prepare.phi_init,

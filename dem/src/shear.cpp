@@ -1,6 +1,6 @@
 // run_shear: preparation (placement, compression), transient shear, sampled measurement.
 // The contact law × drive combination is chosen once here; the instantiated combinations are
-// the 48 listed in dispatch() at the bottom of this file. docs/dem.md describes the protocol.
+// the 64 listed in dispatch() at the bottom of this file. docs/dem.md describes the protocol.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,7 +45,14 @@ void validate_scene(const Scene& sc) {
                       fmt::format("(0, {:.3g}]: 0.2·min(1, sqrt(0.5/contact.kt_over_kn)){} (tangential-spring "
                                   "stability)",
                                   dt_max, sc.contact.law == ContactLawKind::hertz ? "/1.28 for contact.law = \"hertz\"" : ""));
-  (void)plan_run(sc);  // step counts that cannot run, samples shorter than a step
+  const RunPlan plan = plan_run(sc);  // step counts that cannot run, samples shorter than a step
+  // the wall's vibration resolved by the step: at least 2π/0.3 ≈ 21 steps per period
+  constexpr double max_omega_dt = 0.3;
+  if (sc.forcing.mode == ForcingMode::wall && sc.forcing.omega * plan.dt > max_omega_dt)
+    throw ConfigError("forcing.omega", sc.forcing.omega,
+                      fmt::format("(0, {:.4g}]: ω·dt ≤ {:g}, at least 21 steps per period (dt = {:.3g} from "
+                                  "contact.delta and run.dt_over_tc)",
+                                  max_omega_dt / plan.dt, max_omega_dt, plan.dt));
 #if !defined(GOUGE_HAVE_OPENMP)
   if (sc.run.threads != 1) throw ConfigError("run.threads", sc.run.threads, "1 (this build has no OpenMP)");
 #endif
@@ -537,6 +544,16 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
     info.forcing_correlation_time = drive.forcing.correlation_time;
     info.forcing_energy_per_grain = drive.forcing.energy_per_grain(mean_free_disk_mass(s));
   }
+  if constexpr (requires { drive.vibration; }) {
+    const double m_mean = mean_free_disk_mass(s);
+    info.vibrated = true;
+    info.wall_amplitude = drive.vibration.amplitude;
+    info.wall_omega = drive.vibration.omega;
+    info.wall_omega_tc = drive.vibration.omega * small.t_c;
+    info.wall_velocity_amplitude = drive.vibration.velocity_amplitude();
+    info.forcing_energy_per_grain = drive.vibration.energy_per_grain(m_mean);
+    info.forcing_V = drive.vibration.V(m_mean, sc.contact.delta);
+  }
   // Threads pay only when a step is long against an OpenMP fork/join (a few µs, far more on a
   // loaded machine): below 2000 disks the force loop runs serially whatever run.threads says.
   constexpr int min_disks_per_run_for_threads = 2000;
@@ -641,19 +658,24 @@ RunOutput dispatch_law(const Scene& sc, const ProgressCallback& cb, const Checkp
 }
 
 // The drive the scene names; the instantiated combinations: {linear, hertz} × {frictional,
-// frictionless} × {damped, elastic} × {walls, lees-edwards, stress-walls} × {unforced,
-// Forced<…>}, 48. A new drive: one line here.
+// frictionless} × {damped, elastic} × ({walls, lees-edwards, stress-walls} × {unforced,
+// Forced<…>} + {walls, stress-walls} × Vibrated<…>), 64. A new drive: one line here.
 RunOutput dispatch(const Scene& sc, const ProgressCallback& cb, const CheckpointControl& ck, const SnapshotSink& sn,
                    RunState& s, AnyDrive* d) {
-  const bool forced = sc.forcing.mode == ForcingMode::bulk;
+  const ForcingMode f = sc.forcing.mode;
   switch (sc.drive.mode) {
     case DriveMode::walls:
-      return forced ? dispatch_law<Forced<RoughWalls>>(sc, cb, ck, sn, s, d) : dispatch_law<RoughWalls>(sc, cb, ck, sn, s, d);
-    case DriveMode::lees_edwards:
-      return forced ? dispatch_law<Forced<LeesEdwards>>(sc, cb, ck, sn, s, d)
-                    : dispatch_law<LeesEdwards>(sc, cb, ck, sn, s, d);
+      if (f == ForcingMode::wall) return dispatch_law<Vibrated<RoughWalls>>(sc, cb, ck, sn, s, d);
+      return f == ForcingMode::bulk ? dispatch_law<Forced<RoughWalls>>(sc, cb, ck, sn, s, d)
+                                    : dispatch_law<RoughWalls>(sc, cb, ck, sn, s, d);
+    case DriveMode::lees_edwards:  // forcing.mode = "wall" is refused by validate_scene
+      if (f == ForcingMode::wall) throw std::logic_error("run_shear: a vibrating wall under Lees-Edwards");
+      return f == ForcingMode::bulk ? dispatch_law<Forced<LeesEdwards>>(sc, cb, ck, sn, s, d)
+                                    : dispatch_law<LeesEdwards>(sc, cb, ck, sn, s, d);
     case DriveMode::stress_walls:
-      return forced ? dispatch_law<Forced<StressWalls>>(sc, cb, ck, sn, s, d) : dispatch_law<StressWalls>(sc, cb, ck, sn, s, d);
+      if (f == ForcingMode::wall) return dispatch_law<Vibrated<StressWalls>>(sc, cb, ck, sn, s, d);
+      return f == ForcingMode::bulk ? dispatch_law<Forced<StressWalls>>(sc, cb, ck, sn, s, d)
+                                    : dispatch_law<StressWalls>(sc, cb, ck, sn, s, d);
   }
   throw std::logic_error("run_shear: a drive.mode without a drive");
 }

@@ -58,8 +58,16 @@ bool mode_unused_key(const RunRecord& run, const std::string& key) {
   if (key == "drive.barostat_tau") return mode != "lees-edwards" || run.string("drive.control", "pressure") != "pressure";
   if (key == "drive.aspect" || key == "drive.wall_mass") return mode != "walls" && mode != "stress-walls";
   // External noise off (forcing.mode "none", or a file from before the forcing keys) says
-  // nothing, and its amplitude and time scale are read only under a forcing.
-  if (key.rfind("forcing.", 0) == 0) return run.string("forcing.mode", "none") == "none";
+  // nothing; each forcing's amplitude and time scale are read only under it (forcing.V and
+  // forcing.correlation_time_over_tc under "bulk", forcing.amplitude and forcing.omega under
+  // "wall"), so a bulk file from before the wall keys pools with a newer one.
+  if (key.rfind("forcing.", 0) == 0) {
+    const std::string forcing = run.string("forcing.mode", "none");
+    if (key == "forcing.mode") return forcing == "none";
+    if (key == "forcing.V" || key == "forcing.correlation_time_over_tc") return forcing != "bulk";
+    if (key == "forcing.amplitude" || key == "forcing.omega") return forcing != "wall";
+    return forcing == "none";
+  }
   // the [stress] schedule (drive.mode = "stress-walls"): files written before it have no such keys
   if (key.rfind("stress.", 0) == 0) return mode != "stress-walls";
   return false;

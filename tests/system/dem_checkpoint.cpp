@@ -137,6 +137,10 @@ void check_stop_and_resume(const Scene& sc) {
     CHECK(same_bits(st.omega[a], ref_state.omega[a]));
   }
   CHECK(st.pairs.xi == ref_state.pairs.xi);
+  for (std::size_t a = 0; a < st.y.size(); ++a) {  // the vibrating wall's disks too
+    CHECK(same_bits(st.y[a], ref_state.y[a]));
+    CHECK(same_bits(st.vy[a], ref_state.vy[a]));
+  }
   CHECK(st.fx_ext == ref_state.fx_ext);  // the bulk forcing's forces (empty unless forced)
   CHECK(st.fy_ext == ref_state.fy_ext);
 }
@@ -166,6 +170,25 @@ TEST_CASE("a run with random bulk forcing stopped and resumed gives the same bit
     CHECK(forced.x != plain.x);
     CHECK(forced.fx_ext.size() == forced.x.size());
     CHECK(plain.fx_ext.empty());
+  }
+}
+
+TEST_CASE("a run with a vibrating bottom wall stopped and resumed gives the same bits (its phase is in the checkpoint)",
+          "[system]") {
+  for (DriveMode mode : {DriveMode::walls, DriveMode::stress_walls}) {
+    INFO("mode " << mode_name(mode));
+    Scene sc = tiny(mode);
+    sc.forcing.mode = ForcingMode::wall;
+    sc.forcing.amplitude = 0.1;
+    sc.forcing.omega = 3;  // A ω = 0.3 sqrt(p/ρ): a vibration the run cannot miss
+    check_stop_and_resume(sc);
+    // and the wall vibrates: the trajectory is not the unvibrated one
+    RunState vibrated, plain;
+    run_shear(sc, {}, vibrated);
+    run_shear(tiny(mode), {}, plain);
+    REQUIRE(vibrated.x.size() == plain.x.size());
+    CHECK(vibrated.x != plain.x);
+    CHECK(vibrated.y[vibrated.n_free] != plain.y[plain.n_free]);
   }
 }
 

@@ -135,3 +135,31 @@ TEST_CASE("the simulator refuses a dt the tangential spring cannot take", "[unit
   s.contact.mu_p = -1;
   CHECK_THROWS_WITH(gouge::dem::validate_scene(s), Contains("contact.mu_p"));
 }
+
+TEST_CASE("the vibrating wall's keys are refused outside their range and outside forcing.mode = \"wall\"", "[unit]") {
+  using Catch::Matchers::Contains;
+  const std::string wall = "[forcing]\nmode = \"wall\"\n";
+  const auto s = parse_scene(wall + "amplitude = 0.05\nomega = 2\n", "t");
+  CHECK(s.forcing.mode == gouge::dem::ForcingMode::wall);
+  CHECK(s.forcing.amplitude == 0.05);
+  CHECK(s.forcing.omega == 2.0);
+  CHECK_NOTHROW(gouge::dem::validate_scene(s));
+  CHECK_THAT(error_of(wall + "omega = 2\n"), Contains("forcing.amplitude") && Contains("(0, 2]"));
+  CHECK_THAT(error_of(wall + "amplitude = 0.05\n"), Contains("forcing.omega") && Contains("under forcing.mode"));
+  CHECK_THAT(error_of(wall + "amplitude = 3\nomega = 2\n"), Contains("forcing.amplitude") && Contains("[0, 2]"));
+  CHECK_THAT(error_of(wall + "amplitude = 0.05\nomega = -1\n"), Contains("forcing.omega"));
+  // a wall's amplitude or frequency without the wall, and the bulk forcing's 𝒱 under the wall
+  CHECK_THAT(error_of("[forcing]\namplitude = 0.05\n"), Contains("forcing.amplitude") && Contains("0 unless"));
+  CHECK_THAT(error_of("[forcing]\nmode = \"bulk\"\nV = 1e-4\nomega = 1\n"), Contains("forcing.omega") && Contains("0 unless"));
+  CHECK_THAT(error_of(wall + "amplitude = 0.05\nomega = 2\nV = 1e-4\n"), Contains("forcing.V") && Contains("0 unless"));
+  // Lees–Edwards has no wall
+  CHECK_THAT(error_of(wall + "amplitude = 0.05\nomega = 2\n[drive]\nmode = \"lees-edwards\"\n"),
+             Contains("forcing.mode") && Contains("lees-edwards") && Contains("no wall"));
+  // the stress walls vibrate too
+  CHECK_NOTHROW(parse_scene(wall + "amplitude = 0.05\nomega = 2\n[drive]\nmode = \"stress-walls\"\n", "t"));
+  // a vibration the step cannot resolve: ω·dt > 0.3 (dt = 0.02 t_c, t_c ≈ 0.079 at Δ = 10⁻³)
+  auto fast = parse_scene(wall + "amplitude = 0.001\nomega = 1000\n", "t");
+  CHECK_THROWS_WITH(gouge::dem::validate_scene(fast), Contains("forcing.omega") && Contains("21 steps per period"));
+  fast.forcing.omega = 100;
+  CHECK_NOTHROW(gouge::dem::validate_scene(fast));
+}

@@ -100,6 +100,25 @@ TEST_CASE("every physics key separates families, swept and protocol keys do not"
     CHECK(n_families({none, bulk}) == 2);
     CHECK(n_families({base, bulk}) == 2);
     CHECK(n_families({bulk, bulk2}) == 2);
+    // the vibrating wall: its own family, by A and ω; the bulk keys are not read under it, the
+    // wall keys not under the bulk forcing (a bulk file from before the wall keys pools)
+    auto wall = none;
+    wall.strings["forcing.mode"] = "wall";
+    wall.numbers["forcing.amplitude"] = 0.01;
+    wall.numbers["forcing.omega"] = 1;
+    auto wall_A = wall, wall_w = wall, wall_tau = wall;
+    wall_A.numbers["forcing.amplitude"] = 0.1;
+    wall_w.numbers["forcing.omega"] = 0.1;  // the same A ω, another (A, ω): kept apart
+    wall_tau.numbers["forcing.correlation_time_over_tc"] = 5;
+    CHECK(n_families({none, wall}) == 2);
+    CHECK(n_families({bulk, wall}) == 2);
+    CHECK(n_families({wall, wall_A}) == 2);
+    CHECK(n_families({wall_A, wall_w}) == 2);
+    CHECK(n_families({wall, wall_tau}) == 1);
+    auto bulk_new = bulk;
+    bulk_new.numbers["forcing.amplitude"] = 0;
+    bulk_new.numbers["forcing.omega"] = 0;
+    CHECK(n_families({bulk, bulk_new}) == 1);
   }
   {  // walls runs: drive.control is not read
     auto other = base;

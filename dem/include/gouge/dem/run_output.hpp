@@ -66,6 +66,11 @@ struct RunInfo {
   // and the nominal energy per grain E_e = ½ m̄ (F0 τ_f/m̄)² [p D̄²]; written only when forced.
   bool forced = false;
   double forcing_amplitude = 0, forcing_correlation_time = 0, forcing_energy_per_grain = 0;
+  // The vibrating bottom wall (forcing.mode = "wall", boundary/wall_vibration.hpp): A [D̄],
+  // ω [sqrt(p/ρ)/D̄], ω t_c, A ω [sqrt(p/ρ)], and (in forcing_energy_per_grain above)
+  // E_e = ½ m̄ (A ω)² [p D̄²], with 𝒱 = A ω sqrt(m̄ Δ); written only when vibrated.
+  bool vibrated = false;
+  double wall_amplitude = 0, wall_omega = 0, wall_omega_tc = 0, wall_velocity_amplitude = 0, forcing_V = 0;
 };
 
 struct RunOutput {

@@ -85,14 +85,17 @@ struct MeasureConfig {
   int blocks = 10;                 // block averaging: number of blocks over the measured strain
 };
 
-enum class ForcingMode { none, bulk };
+enum class ForcingMode { none, bulk, wall };
 
-// External noise (docs/dem.md, "External noise"): random bulk forcing of every free disk from
-// the start of shear, with the paper's dimensionless amplitude 𝒱 = sqrt(E_e/(½ k_n D̄²)).
+// External noise (docs/dem.md, "External noise"), from the start of shear: random bulk forcing
+// of every free disk, with the paper's dimensionless amplitude 𝒱 = sqrt(E_e/(½ k_n D̄²)), or
+// the bottom wall vibrating vertically, y_b = y_b0 + A sin(ω t) (walls and stress walls).
 struct ForcingConfig {
   ForcingMode mode = ForcingMode::none;
   double V = 0;                          // 𝒱 of the forcing (bulk)
   double correlation_time_over_tc = 1;   // τ_f/t_c, t_c the binary contact time of two small disks
+  double amplitude = 0;                  // A of the wall's vibration [D̄] (wall)
+  double omega = 0;                      // its angular frequency ω [sqrt(p/ρ)/D̄] (wall)
 };
 
 struct SnapshotConfig {

@@ -27,7 +27,9 @@ const std::vector<FreeKey>& family_free_keys();
 // True if `key` is a scene key the run's drive does not read (docs/scene.md: drive.control,
 // drive.barostat_tau only under lees-edwards — barostat_tau only with control = "pressure" —
 // and drive.aspect, drive.wall_mass only under walls; the forcing.* keys only under a forcing,
-// forcing.mode = "none" being the same as a file without them): its default value says nothing.
+// forcing.mode = "none" being the same as a file without them, and each forcing's own keys only
+// under it: forcing.V, forcing.correlation_time_over_tc under "bulk", forcing.amplitude,
+// forcing.omega under "wall"): its default value says nothing.
 bool mode_unused_key(const RunRecord& run, const std::string& key);
 
 // Family keys whose absence from a run file has a known meaning, with that value: a file

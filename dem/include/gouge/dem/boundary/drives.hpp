@@ -9,10 +9,11 @@
 #include "gouge/dem/boundary/lees_edwards.hpp"
 #include "gouge/dem/boundary/rough_walls.hpp"
 #include "gouge/dem/boundary/stress_walls.hpp"
+#include "gouge/dem/boundary/wall_vibration.hpp"
 
 namespace gouge::dem {
 
 using AnyDrive = std::variant<RoughWalls, LeesEdwards, StressWalls, Forced<RoughWalls>, Forced<LeesEdwards>,
-                               Forced<StressWalls>>;
+                               Forced<StressWalls>, Vibrated<RoughWalls>, Vibrated<StressWalls>>;
 
 }  // namespace gouge::dem
