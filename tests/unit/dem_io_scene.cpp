@@ -157,7 +157,7 @@ TEST_CASE("the vibrating wall's keys are refused outside their range and outside
              Contains("forcing.mode") && Contains("lees-edwards") && Contains("no wall"));
   // the stress walls vibrate too
   CHECK_NOTHROW(parse_scene(wall + "amplitude = 0.05\nomega = 2\n[drive]\nmode = \"stress-walls\"\n", "t"));
-  // a vibration the step cannot resolve: ω·dt > 0.3 (dt = 0.02 t_c, t_c ≈ 0.079 at Δ = 10⁻³)
+  // a vibration the step cannot resolve: ω·dt > 0.3 (dt = 0.02 t_c ≈ 9·10⁻⁴ at Δ = 10⁻³)
   auto fast = parse_scene(wall + "amplitude = 0.001\nomega = 1000\n", "t");
   CHECK_THROWS_WITH(gouge::dem::validate_scene(fast), Contains("forcing.omega") && Contains("21 steps per period"));
   fast.forcing.omega = 100;
