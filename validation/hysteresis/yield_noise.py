@@ -12,10 +12,15 @@ script V) flows above a threshold V*; the paper predicts V* = C Delta delta_mu^{
    last 100 t_0 of the hold is above I_th = 1e-3 (or the runaway guard ended the hold).
 3. Per (delta_mu, Delta, seed): V = 0 (must hold), then a bisection on the grid
    V_k = Delta * 0.05 * 2^(k/2), k = 0..12, which brackets V* to a factor sqrt 2.
+   The packings' own static strength mu_s: the same preparation and unforced ramp continued to 0.6
+   (the detected mu_start), per (Delta, seed).
 4. Tables: the brackets per seed; V* (geometric mean of the bracket ends) per (delta_mu, Delta)
    as a geometric mean over seeds with its standard error; the fitted exponent a of
    V*/Delta = C delta_mu^a; V*(1e-4)/V*(1e-3) at each delta_mu; chi of the held packing under
-   noise against V/Delta; and `gouge theory noise --yield` beside it.
+   noise against V/Delta; the same fit with delta_mu_s = mu_s - mu_hold per seed; 3 T holds at the
+   held end of the delta_mu = 0.05 brackets (the threshold's dependence on T); and
+   `gouge theory noise --yield` beside it. `--hold 900` repeats the bisection with T = 900 t_0
+   (own run files); `--deltas`, `--delta-mus`, `--seeds` restrict the set.
 
     /usr/bin/python3 validation/hysteresis/yield_noise.py --gouge build/cli/gouge --out runs/yield --jobs 2
 
@@ -84,6 +89,14 @@ def mu_c_run(gouge, out, delta, seed):
     return run(gouge, out, f"muc_D{delta:g}_seed{seed}", FLOW_SCENE, sets)
 
 
+def strength_run(gouge, out, delta, seed):
+    """The unforced ramp of the yield runs continued to 0.6: the packing's own static strength mu_s."""
+    sets = [f"particles.seed={seed}", f"contact.delta={delta:g}", "stress.cycles=1", "stress.mu_initial=0",
+            "stress.mu_max=0.6", f"stress.rate_up={RATE_UP:g}", "stress.hold=0", "stress.mu_final=0.5",
+            "stress.rate_down=1", f"stress.I_threshold={I_TH:g}"]
+    return run(gouge, out, f"strength_D{delta:g}_seed{seed}", STRESS_SCENE, sets)
+
+
 def yield_sets(delta, mu_hold, V, seed):
     sets = [f"particles.seed={seed}", f"contact.delta={delta:g}", "stress.cycles=1", "stress.mu_initial=0",
             f"stress.mu_max={mu_hold:.3f}", f"stress.rate_up={RATE_UP:g}", f"stress.hold={HOLD:g}",
@@ -121,7 +134,7 @@ def chain(gouge, out, delta, dmu, mu_hold, seed):
     def ev(k):
         if k not in res:
             V = v_grid(delta, k)
-            name = f"yield_D{delta:g}_hold{mu_hold:.3f}_V{V:.4g}_seed{seed}"
+            name = f"yield_D{delta:g}_hold{mu_hold:.3f}_V{V:.4g}_seed{seed}" + ("" if HOLD == 300 else f"_T{HOLD:g}")
             res[k] = Outcome(*run(gouge, out, name, STRESS_SCENE, yield_sets(delta, mu_hold, V, seed)))
         return res[k].yielded
 
@@ -173,6 +186,7 @@ def fit_line(x, y, w):
 
 
 def main():
+    global HOLD
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--gouge", default="build/cli/gouge")
     ap.add_argument("--out", default="runs/yield")
@@ -180,7 +194,11 @@ def main():
     ap.add_argument("--deltas", default=",".join(f"{d:g}" for d in DELTAS))
     ap.add_argument("--delta-mus", default=",".join(f"{d:g}" for d in DELTA_MUS))
     ap.add_argument("--seeds", default=",".join(str(s) for s in SEEDS))
+    ap.add_argument("--hold", type=float, default=HOLD, help="hold time T [t_0] (default 300)")
+    ap.add_argument("--no-hold-check", action="store_true", help="skip the 3 T hold runs")
     a = ap.parse_args()
+    HOLD = a.hold
+    hold_check = not a.no_hold_check and HOLD == 300 and 0.05 in [float(x) for x in a.delta_mus.split(",")]
     deltas = [float(x) for x in a.deltas.split(",")]
     dmus = [float(x) for x in a.delta_mus.split(",")]
     seeds = [int(x) for x in a.seeds.split(",")]
@@ -207,6 +225,22 @@ def main():
     for d in deltas:
         print(f"| {d:g} | {mu_c[d]:.4f} ± {mu_c_err[d]:.4f} | {', '.join(f'{v:.4f}' for v in mu_c_seeds[d])} |")
 
+    # the packings' own static strength (the same preparation and ramp, no noise)
+    mu_s = {}
+    with cf.ThreadPoolExecutor(a.jobs) as ex:
+        futs = {(d, s): ex.submit(strength_run, a.gouge, a.out, d, s) for d in deltas for s in seeds}
+    for (d, s), fu in futs.items():
+        path, cpu = fu.result()
+        cpu_total += cpu
+        with h5py.File(path) as f:
+            mu_s[(d, s)] = float(f["summary"]["mu_start"][()]) if "mu_start" in f["summary"] else math.nan
+    print(f"\n## Static strength mu_s of the held packings (unforced ramp at {RATE_UP:g} per t_0 from 0 to 0.6)\n")
+    print("| Delta | mu_s per seed | mean |\n| --- | --- | --- |")
+    for d in deltas:
+        v = [mu_s[(d, s)] for s in seeds]
+        m, e, n = gmean_sem(v)
+        print(f"| {d:g} | {', '.join(f'{x:.3f}' for x in v)} | {m:.3f} ± {e:.3f} |")
+
     # 2-3. the chains
     holds = {(d, dm): round(mu_c[d] - dm, 3) for d in deltas for dm in dmus}
     with cf.ThreadPoolExecutor(a.jobs) as ex:
@@ -218,15 +252,15 @@ def main():
 
     print("\n## Brackets per seed (V*: geometric mean of the ends)\n")
     print("| Delta | delta_mu | mu_hold | seed | V held | V yielded | V*/Delta | I_last held | I_last yielded | "
-          "detector start at yielded | runs |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          "chi held | detector start at yielded | runs |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     vstar = {}
     for (d, dm, s), res in sorted(results.items()):
         br = bracket(res)
         n = len(res)
         if br is None:
             note = "flows at V = 0" if res[-1].yielded else "holds at the top of the grid"
-            print(f"| {d:g} | {dm:g} | {holds[(d, dm)]:.3f} | {s} | {note} | | | | | | {n} |")
+            print(f"| {d:g} | {dm:g} | {holds[(d, dm)]:.3f} | {s} | {note} | | | | | | | {n} |")
             vstar[(d, dm, s)] = math.nan
             continue
         lo, hi = br
@@ -234,7 +268,7 @@ def main():
         vs = math.sqrt(vlo * vhi) if lo >= 0 else vhi / math.sqrt(2)
         vstar[(d, dm, s)] = vs
         print(f"| {d:g} | {dm:g} | {holds[(d, dm)]:.3f} | {s} | {vlo:.3g} | {vhi:.3g} | {vs / d:.3g} | "
-              f"{res[lo].I_last:.2e} | {res[hi].I_last:.2e} | {res[hi].detector_start} | {n} |")
+              f"{res[lo].I_last:.2e} | {res[hi].I_last:.2e} | {res[lo].chi_last:.3f} | {res[hi].detector_start} | {n} |")
 
     print("\n## V* per (Delta, delta_mu): geometric mean over seeds, standard error as a factor\n")
     print("| Delta | delta_mu | mu_hold | seeds | V* | V*/Delta | error factor | per seed V*/Delta |")
@@ -267,18 +301,60 @@ def main():
                                       [1 / p[3] ** 2 for p in sel2])
             print(f"  - with mu_c {'+' if shift > 0 else '-'}1 sigma (delta_mu shifted by {shift:+d}·sigma_mu_c): a = {a2:.3f}")
     print("  theory: a = 1/(1+theta_s) = 1.5 (theta_s = -1/3), 1.28 (theta_s = -0.219)")
+    print("\n## mu_c free, the exponent fixed: ln(V*/Delta) = a ln(mu_c - mu_hold) + ln C (chi2 scan, 1 sigma: chi2_min + 1)\n")
+    for d in deltas:
+        sel = [p for p in pts if p[0] == d]
+        if len(sel) < 3:
+            continue
+        mh = np.array([holds[(d, p[1])] for p in sel])
+        y = np.array([p[2] for p in sel])
+        w = np.array([1 / p[3] ** 2 for p in sel])
+        for a_fix in (1.5, 1.28):
+            grid = np.arange(mh.max() + 0.001, 0.8, 0.0005)
+            c2s = []
+            for mc in grid:
+                r0 = y - a_fix * np.log(mc - mh)
+                lnC = float(w @ r0 / w.sum())
+                c2s.append(float(w @ (r0 - lnC) ** 2))
+            c2s = np.array(c2s)
+            i = int(c2s.argmin())
+            inside = grid[c2s <= c2s[i] + 1]
+            print(f"- Delta = {d:g}, a = {a_fix}: mu_c = {grid[i]:.3f} (1 sigma {inside.min():.3f}–{inside.max():.3f}), "
+                  f"chi2/dof = {c2s[i] / (len(sel) - 2):.2f}")
+
+    print("\n## Fits with delta_mu_s = mu_s - mu_hold, each seed its own packing's strength (one point per seed)\n")
+    for label, dsel in [(f"Delta = {d:g}", [d]) for d in deltas] + [("both Delta", deltas)]:
+        xs, ys = [], []
+        for (d, dm, s), v in vstar.items():
+            if d in dsel and not math.isnan(v) and mu_s[(d, s)] - holds[(d, dm)] > 0:
+                xs.append(math.log(mu_s[(d, s)] - holds[(d, dm)]))
+                ys.append(math.log(v / d))
+        if len(xs) >= 3:
+            a_, b_, sa, _, c2 = fit_line(xs, ys, [1.0 / brk ** 2] * len(xs))
+            print(f"- {label}: a = {a_:.3f} ± {sa * math.sqrt(max(c2, 1)):.3f} ({len(xs)} points, error from the "
+                  f"scatter; chi2/dof with the bracket error alone {c2:.1f}), C = {math.exp(b_):.3g}, delta_mu_s "
+                  f"{math.exp(min(xs)):.3f}–{math.exp(max(xs)):.3f}")
 
     if len(deltas) >= 2:
         d1, d2 = deltas[0], deltas[1]
         print(f"\n## Delta scaling: (V*/Delta) at Delta = {d2:g} over (V*/Delta) at {d1:g}\n")
+        lr = []
         for dm in dmus:
             p1 = [p for p in pts if p[0] == d1 and p[1] == dm]
             p2 = [p for p in pts if p[0] == d2 and p[1] == dm]
             if p1 and p2:
                 r = p2[0][2] - p1[0][2]
                 e = math.hypot(p1[0][3], p2[0][3])
+                lr.append((r, e))
                 print(f"- delta_mu = {dm:g}: ratio {math.exp(r):.3g} ×÷{math.exp(e):.2f} (ln ratio {r:.2f} ± {e:.2f}, "
                       f"{abs(r) / e:.1f} sigma from 1)")
+
+        if lr:
+            wsum = sum(1 / e ** 2 for _, e in lr)
+            m = sum(r / e ** 2 for r, e in lr) / wsum
+            print(f"- all delta_mu (weighted mean of ln ratio): ratio {math.exp(m):.3g} ×÷{math.exp(wsum ** -0.5):.2f}, "
+                  f"{abs(m) * math.sqrt(wsum):.1f} sigma from 1; V* ~ Delta^{1 - m / math.log(d1 / d2):.2f} ± "
+                  f"{wsum ** -0.5 / math.log(d1 / d2):.2f}")
 
     print("\n## chi of the held packing (mean over the last 100 t_0 of the hold, runs that held)\n")
     print("| Delta | V/Delta | runs | chi | chi - chi(V = 0) |\n| --- | --- | --- | --- | --- |")
@@ -295,6 +371,69 @@ def main():
             c = np.mean(by_v[k])
             print(f"| {d:g} | {v_grid(d, k) / d:.3g} | {len(by_v[k])} | {c:.3f} | {c - c0:.3f} |")
 
+    print("\n## The two steps of the prediction, measured on the held packings\n")
+    calib = {}
+    for d in deltas:
+        xs, ys = [], []
+        for (dd, dm, s), res in results.items():
+            if dd != d:
+                continue
+            for k, o in res.items():
+                if k >= 0 and not o.yielded and o.chi_last > 0:
+                    xs.append(math.log(v_grid(d, k) / d))
+                    ys.append(math.log(o.chi_last))
+        if len(set(xs)) >= 2:
+            a_, b_, sa, _, c2 = fit_line(xs, ys, [1.0] * len(xs))
+            calib[d] = {"e": a_, "A": math.exp(b_)}
+            print(f"- Delta = {d:g}: chi of the held packing = {math.exp(b_):.3g} (V/Delta)^e, e = {a_:.3f} "
+                  f"± {sa * math.sqrt(c2):.3f} ({len(xs)} held runs with V > 0, V/Delta {math.exp(min(xs)):.3g}"
+                  f"–{math.exp(max(xs)):.3g}; theory: e = 1 + theta_s = 0.667 or 0.781)")
+        cs, ds = [], []
+        for (dd, dm, s), res in results.items():
+            br = bracket(res)
+            if dd == d and br is not None and br[0] >= 0:
+                cs.append(res[br[0]].chi_last)
+                ds.append(dm)
+        if len(set(ds)) >= 2:
+            cs, ds = np.asarray(cs), np.asarray(ds)
+            B = float(ds @ cs / (cs @ cs))
+            r = ds - B * cs
+            sB = math.sqrt(float(r @ r) / (len(ds) - 1) / float(cs @ cs))
+            a_, b_, sa, _, c2 = fit_line(np.log(ds), np.log(cs), [1.0] * len(ds))
+            if d in calib:
+                calib[d]["B"] = B
+            print(f"  chi at the held end of the bracket against delta_mu: delta_mu = B chi with B = b mu_c = {B:.3f} "
+                  f"± {sB:.3f} (b = {B / mu_c[d]:.2f}); log slope d ln chi / d ln delta_mu = {a_:.2f} ± "
+                  f"{sa * math.sqrt(c2):.2f} (theory: 1)")
+
+    if hold_check:
+        print(f"\n## Hold time: the held end of each bracket at Delta = {deltas[0]:g}, delta_mu = 0.05, held 3 T\n")
+        print("| seed | V | I_last (T) | I_last (3 T) | yielded (3 T) |\n| --- | --- | --- | --- | --- |")
+        d = deltas[0]
+        with cf.ThreadPoolExecutor(a.jobs) as ex:
+            jobs = []
+            for s in seeds:
+                res = results.get((d, 0.05, s))
+                br = bracket(res) if res else None
+                if br is None or br[0] < 0:
+                    continue
+                V = v_grid(d, br[0])
+                sets = yield_sets(d, holds[(d, 0.05)], V, s)
+                sets = [x if not x.startswith("stress.hold=") else f"stress.hold={3 * HOLD:g}" for x in sets]
+                name = f"yield_D{d:g}_hold{holds[(d, 0.05)]:.3f}_V{V:.4g}_seed{s}_T{3 * HOLD:g}"
+                jobs.append((s, V, res[br[0]], ex.submit(run, a.gouge, a.out, name, STRESS_SCENE, sets)))
+        for s, V, o, f in jobs:
+            path, cpu = f.result()
+            cpu_total += cpu
+            with h5py.File(path) as h:
+                ts = h["timeseries"]
+                t, I, ph = ts["time"][:], ts["I"][:], ts["stress_phase"][:]
+                hold = ph == 1
+                last = hold & (t > t[hold][-1] - WINDOW)
+                I3 = float(I[last].mean())
+                y = int(h["flow_events"].attrs["runaway_cycles"]) > 0 or I3 > I_TH
+            print(f"| {s} | {V:.3g} | {o.I_last:.2e} | {I3:.2e} | {int(y)} |")
+
     print("\n## theory: gouge theory noise --yield (defaults b = 0.3, C_chi = C_ext = 1, chi_c = 0)\n")
     for d in deltas:
         for th in (-1 / 3, -0.219):
@@ -307,6 +446,20 @@ def main():
             print("    " + " ".join(cmd[1:]))
             for line in r.stdout.strip().splitlines():
                 print("    " + line)
+    print("\n## theory at the parameters measured above: theta_s = e - 1, C_chi = 2 A (C_ext = 1), b = B/mu_c\n")
+    for d in deltas:
+        c = calib.get(d)
+        if not c or "B" not in c or not -1 < c["e"] - 1 < 0:
+            continue
+        b = c["B"] / mu_c[d]
+        ok = [dm for dm in dmus if dm < b * mu_c[d]]
+        cmd = [a.gouge, "theory", "noise", "--yield", "--delta-mu", ",".join(f"{x:g}" for x in ok),
+               "--Delta", f"{d:g}", "--mu-c", f"{mu_c[d]:.4f}", "--theta-s", f"{c['e'] - 1:.4f}",
+               "--C-chi", f"{2 * c['A']:.4f}", "--b", f"{b:.4f}"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        print("    " + " ".join(cmd[1:]))
+        for line in (r.stdout.strip() or r.stderr.strip()).splitlines():
+            print("    " + line)
     print(f"\nCPU time of all runs (user + system, as measured when each ran): {cpu_total / 60:.1f} min")
 
 
