@@ -19,7 +19,8 @@ script V) flows above a threshold V*; the paper predicts V* = C Delta delta_mu^{
    V*/Delta = C delta_mu^a; V*(1e-4)/V*(1e-3) at each delta_mu; chi of the held packing under
    noise against V/Delta; the same fit with delta_mu_s = mu_s - mu_hold per seed; 3 T holds at the
    held end of the delta_mu = 0.05 brackets (the threshold's dependence on T); and
-   `gouge theory noise --yield` beside it. `--hold 900` repeats the bisection with T = 900 t_0
+   `gouge theory noise --yield` beside it; how many runs the whole-hold mean I would decide the
+   other way. `--hold 900` repeats the bisection with T = 900 t_0
    (own run files); `--deltas`, `--delta-mus`, `--seeds` restrict the set.
 
     /usr/bin/python3 validation/hysteresis/yield_noise.py --gouge build/cli/gouge --out runs/yield --jobs 2
@@ -122,6 +123,7 @@ class Outcome:
             self.chi_last = float(chi[last].mean()) if last.any() else math.nan
             self.phi_last = float(phi[last].mean()) if last.any() else math.nan
             self.strain_hold = float(I[hold].sum())  # samples every 1 t_0
+            self.I_hold = float(I[hold].mean()) if hold.any() else math.nan
             self.runaway = int(f["flow_events"].attrs["runaway_cycles"])
             self.detector_start = int(f["flow_events"].attrs["started"])
         self.yielded = self.runaway > 0 or self.hold_time < HOLD - 2 or self.I_last > I_TH
@@ -269,6 +271,12 @@ def main():
         vstar[(d, dm, s)] = vs
         print(f"| {d:g} | {dm:g} | {holds[(d, dm)]:.3f} | {s} | {vlo:.3g} | {vhi:.3g} | {vs / d:.3g} | "
               f"{res[lo].I_last:.2e} | {res[hi].I_last:.2e} | {res[lo].chi_last:.3f} | {res[hi].detector_start} | {n} |")
+
+    runs_all = [o for res in results.values() for o in res.values()]
+    split = [o for o in runs_all if (o.I_hold > I_TH) != o.yielded]
+    print(f"\nThe criterion: {len(split)} of {len(runs_all)} runs fall on the other side of I_th if the mean I over "
+          f"the whole hold decides instead of its last {WINDOW:g} t_0 (their whole-hold I: "
+          f"{', '.join(f'{o.I_hold:.1e}' for o in split)})")
 
     print("\n## V* per (Delta, delta_mu): geometric mean over seeds, standard error as a factor\n")
     print("| Delta | delta_mu | mu_hold | seeds | V* | V*/Delta | error factor | per seed V*/Delta |")
