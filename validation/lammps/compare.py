@@ -3,7 +3,7 @@
 
     /usr/bin/python3 validation/lammps/compare.py --lmp PATH/TO/lmp [--gouge build/cli/gouge]
         [--workdir validation-runs] [--part walls|le|all] [--seeds 1 2] [--n 400]
-        [--points 0 1] [--mu-p 0.3 0] [--dt-over-tc 0.02]
+        [--points 0 1] [--mu-p 0.3 0] [--dt-over-tc 0.02] [--gouge-alt PATH [--alt-label TEXT]]
 
 Every LAMMPS parameter is derived from the gouge run of the same point (its /info
 attributes): k_n, k_t, the dashpot (gouge's zeta, passed to LAMMPS as the textbook e that
@@ -11,6 +11,10 @@ gives the same zeta), dt, L_x; lengths and times are converted to LAMMPS's d_sma
 (gouge's D̄ = 1.2 d_small, its time unit = 1.2 LAMMPS time units; stresses and velocities
 are the same numbers). Run from the repository root; the LAMMPS decks are the files
 beside this script. Nothing is written outside --workdir.
+
+--gouge-alt adds a second gouge build, run on the same seeds (its files carry the suffix -alt):
+docs/validation.md uses it for gouge patched to LAMMPS's time levels (lammps_time_levels.patch
+beside this script), with the seed-by-seed difference of the two gouges in the last column.
 """
 import argparse
 import math
@@ -114,12 +118,13 @@ def drop_schema1(out):
             os.remove(out)
 
 
-def gouge_point(a, scene, sets, tag):
-    """Run (or reuse) one gouge point; returns its open run file's time series, /info and path."""
+def gouge_point(a, scene, sets, tag, binary=None):
+    """Run (or reuse) one gouge point; returns its open run file's time series, /info and path.
+    `binary` (default --gouge) is the gouge that runs it; another binary's files carry its tag."""
     out = os.path.join(a.workdir, f"gouge-{tag}.h5")
     drop_schema1(out)
     if not os.path.exists(out):
-        cmd = ["nice", "-n", "10", a.gouge, "shear", scene, "--out", out]
+        cmd = ["nice", "-n", "10", binary or a.gouge, "shear", scene, "--out", out]
         for s in sets:
             cmd += ["--set", s]
         run(cmd, out + ".log")
@@ -129,12 +134,19 @@ def gouge_point(a, scene, sets, tag):
     return ts, info, out
 
 
-def gouge_walls(a, I, delta, st, sm, mup, seed, tag):
+def clipped_fraction(ts):
+    """Overlapping pairs of free disks whose f_N the dashpot clipped to 0, as a fraction of all
+    overlapping pairs (contacts + clipped), per sample then averaged: LAMMPS's `clipped`."""
+    n_c, n_k = ts["n_contacts"].astype(float), ts["n_clipped"].astype(float)
+    return float(np.mean(n_k / (n_c + n_k)))
+
+
+def gouge_walls(a, I, delta, st, sm, mup, seed, tag, binary=None):
     sets = [f"particles.n={a.n}", f"particles.seed={seed}", f"contact.delta={delta}", f"contact.mu_p={mup}",
             f"drive.inertial_number={I}", f"run.strain_transient={st}",
             f"run.strain_measure={sm}", "run.sample_every=0.01", "measure.pdf_x=false",
             f"run.dt_over_tc={a.dt_over_tc}"]
-    ts, info, out = gouge_point(a, "scenes/default.toml", sets, tag)
+    ts, info, out = gouge_point(a, "scenes/default.toml", sets, tag, binary)
     with h5py.File(out) as f:
         y, phi = f["profile/y"][()], f["profile/phi"][()]
         I_bulk = float(f["summary/I_bulk"][()])
@@ -143,7 +155,8 @@ def gouge_walls(a, I, delta, st, sm, mup, seed, tag):
     # schema 2: chi, Z over free-free contacts with f_N > 0; chi_all, Z_all add the free-wall ones
     res = {"mu": ts["sigma_xy_wall"].mean() / ts["sigma_yy_wall"].mean(),
            "phi_mid": float(phi[mid].mean()), "Z": ts["Z_all"].mean(), "chi": ts["chi_all"].mean(),
-           "chi_free_free": ts["chi"].mean(), "Z_ff": ts["Z"].mean(), "I_bulk": I_bulk, "H": H}
+           "chi_free_free": ts["chi"].mean(), "Z_ff": ts["Z"].mean(), "I_bulk": I_bulk, "H": H,
+           "clipped": clipped_fraction(ts)}
     return res, info
 
 
@@ -183,14 +196,14 @@ def lammps_walls(a, I, st, sm, mup, seed, info, tag):
     return res
 
 
-def gouge_le(a, seed, tag):
+def gouge_le(a, seed, tag, binary=None):
     sets = [f"particles.n={a.n_le}", f"particles.seed={seed}", f"contact.delta={LE_DELTA}",
             f"run.strain_transient={a.le_strain_transient}", f"run.strain_measure={a.le_strain_measure}",
             "measure.pdf_x=false", f"run.dt_over_tc={a.dt_over_tc}"]
-    ts, info, _ = gouge_point(a, "scenes/bench-le.toml", sets, tag)
+    ts, info, _ = gouge_point(a, "scenes/bench-le.toml", sets, tag, binary)
     p = 0.5 * (ts["sigma_xx"].mean() + ts["sigma_yy"].mean())
     res = {"mu": ts["sigma_xy"].mean() / ts["sigma_yy"].mean(), "p": p, "sigma_yy": ts["sigma_yy"].mean(),
-           "Z": ts["Z_all"].mean(), "chi": ts["chi_all"].mean()}
+           "Z": ts["Z_all"].mean(), "chi": ts["chi_all"].mean(), "clipped": clipped_fraction(ts)}
     return res, info
 
 
@@ -217,17 +230,51 @@ def lammps_le(a, seed, info, tag):
             "Z": g["Z"], "chi": g["chi"], "chi_end_level": e["chi"], "clipped": g["clipped"]}
 
 
-def row(name, g, l):
-    (gm, ge), (lm, le) = two_seeds(g), two_seeds(l)
-    s = math.hypot(ge, le)
-    z = (gm - lm) / s if s > 0 else float("nan")
-    return f"| {name} | {gm:.4f} ± {ge:.4f} | {lm:.4f} ± {le:.4f} | {z:+.1f} |"
+def row(name, cols, ref=None, paired=None):
+    """One markdown row: each column's seed mean ± error, then each column against `ref` (the
+    LAMMPS values) in σ (errors in quadrature), then, with `paired` = (a, b), the seed-by-seed
+    difference a − b (same seed: same packing and walls) ± the standard error of its spread."""
+    stats = [two_seeds(c) for c in cols]
+    cells = [f"{m:.4f} ± {e:.4f}" for m, e in stats]
+    if ref is not None:
+        rm, re = two_seeds(ref)
+        cells.append(f"{rm:.4f} ± {re:.4f}")
+        for m, e in stats:
+            s = math.hypot(e, re)
+            cells.append(f"{(m - rm) / s:+.1f}" if s > 0 else "nan")
+    if paired is not None:
+        d = np.asarray(paired[0], dtype=float) - np.asarray(paired[1], dtype=float)
+        dm, de = two_seeds(d)
+        cells.append(f"{dm:+.4f} ± {de:.4f} ({dm / de:+.1f}σ)" if de > 0 else f"{dm:+.4f}")
+    return f"| {name} | " + " | ".join(cells) + " |"
+
+
+def header(a, have_lmp):
+    """The table head: gouge [, the --gouge-alt build] [, LAMMPS and the σ columns] [, paired]."""
+    names = ["gouge"] + ([a.alt_label] if a.gouge_alt else [])
+    if have_lmp:
+        names += ["LAMMPS"] + [f"({n} − LAMMPS)/σ" for n in names]
+    if a.gouge_alt:
+        names.append(f"gouge − {a.alt_label}, same seeds")
+    return "| quantity | " + " | ".join(names) + " |\n|" + " --- |" * (len(names) + 1)
+
+
+def table(a, rows, G, A, L):
+    """rows: (label, gouge key, LAMMPS key); prints one row per quantity."""
+    for name, kg, kl in rows:
+        cols = [[g[kg] for g in G]] + ([[x[kg] for x in A]] if A else [])
+        ref = [l[kl] for l in L] if L else None
+        print(row(name, cols, ref, (cols[0], cols[1]) if A else None))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lmp", required=True, help="the LAMMPS binary (GRANULAR package); none: run only gouge")
     ap.add_argument("--gouge", default="build/cli/gouge")
+    ap.add_argument("--gouge-alt", dest="gouge_alt", default=None,
+                    help="a second gouge build (e.g. one patched with lammps_time_levels.patch): its runs are "
+                         "an extra column and the seed-by-seed difference to --gouge")
+    ap.add_argument("--alt-label", dest="alt_label", default="gouge, LAMMPS time levels")
     ap.add_argument("--workdir", default="validation-runs")
     ap.add_argument("--part", choices=["walls", "le", "all"], default="all")
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
@@ -241,56 +288,59 @@ def main():
                     help="time step of both codes: the same physical dt, as a fraction of gouge's t_c")
     a = ap.parse_args()
     os.makedirs(a.workdir, exist_ok=True)
+    have_lmp = a.lmp != "none"
     if a.part in ("walls", "all"):
         for I, delta, st, sm in [WALL_POINTS[k] for k in a.points]:
             for mup in a.mu_ps:
-                G, L = [], []
+                G, A, L = [], [], []
                 for seed in a.seeds:
                     tag = f"walls-I{I:g}-d{delta:g}-mu{mup:g}-st{st:g}-sm{sm:g}-s{seed}"
                     if a.dt_over_tc != 0.02:
                         tag += f"-dt{a.dt_over_tc:g}"
                     g, info = gouge_walls(a, I, delta, st, sm, mup, seed, tag)
                     G.append(g)
-                    if a.lmp != "none":
+                    if a.gouge_alt:
+                        A.append(gouge_walls(a, I, delta, st, sm, mup, seed, tag + "-alt", a.gouge_alt)[0])
+                    if have_lmp:
                         L.append(lammps_walls(a, I, st, sm, mup, seed, info, tag))
-                if a.lmp == "none":
+                if not have_lmp and not a.gouge_alt:
                     continue
                 print(f"\nwalls, N = {a.n}, I = {I:g}, Δ = {delta:g}, μ_p = {mup:g}, dt = t_c·{a.dt_over_tc:g}, strain {st:g} + {sm:g} "
                       f"(gouge units; seeds {a.seeds}; error = spread of the seeds)")
-                print("| quantity | gouge | LAMMPS | (gouge − LAMMPS)/σ |\n| --- | --- | --- | --- |")
-                keys = [("μ (wall forces, ratio of means)", "mu"), ("φ, middle half of the gap", "phi_mid"),
-                        ("Z (all contacts)", "Z"), ("I_bulk", "I_bulk"), ("H [D̄]", "H")]
+                print(header(a, have_lmp))
+                rows = [("μ (wall forces, ratio of means)", "mu", "mu"), ("φ, middle half of the gap", "phi_mid", "phi_mid"),
+                        ("Z (all contacts)", "Z", "Z"), ("Z (free–free contacts)", "Z_ff", "Z_ff")]
                 if mup > 0:
-                    keys.insert(3, ("χ (all contacts)", "chi"))
-                for name, k in keys:
-                    print(row(name, [g[k] for g in G], [l[k] for l in L]))
-                print(row("Z (free–free contacts)", [g["Z_ff"] for g in G], [l["Z_ff"] for l in L]))
-                if mup > 0:
-                    print(row("χ (free–free contacts)", [g["chi_free_free"] for g in G], [l["chi_ff"] for l in L]))
+                    rows += [("χ (all contacts)", "chi", "chi"), ("χ (free–free contacts)", "chi_free_free", "chi_ff")]
+                rows += [("overlaps with f_N clipped to 0", "clipped", "clipped"), ("I_bulk", "I_bulk", "I_bulk"),
+                         ("H [D̄]", "H", "H")]
+                table(a, rows, G, A, L)
+                if mup > 0 and have_lmp:
                     print(f"LAMMPS χ re-evaluated at end-of-step velocities: "
                           f"{np.mean([l['chi_end_level'] for l in L]):.4f}; χ at tolerance 1e-6 / 1e-9 / 1e-12: "
                           f"{np.mean([l['chi_tol_1e-6'] for l in L]):.5f} / {np.mean([l['chi'] for l in L]):.5f} / "
-                          f"{np.mean([l['chi_tol_1e-12'] for l in L]):.5f}; contacts with f_N clipped to 0: "
-                          f"{np.mean([l['clipped'] for l in L]):.4f}")
+                          f"{np.mean([l['chi_tol_1e-12'] for l in L]):.5f}")
     if a.part in ("le", "all"):
-        G, L = [], []
+        G, A, L = [], [], []
         for seed in a.seeds:
             tag = f"le-phi{LE_PHI:g}-s{seed}"
             if a.dt_over_tc != 0.02:
                 tag += f"-dt{a.dt_over_tc:g}"
             g, info = gouge_le(a, seed, tag)
             G.append(g)
-            if a.lmp != "none":
+            if a.gouge_alt:
+                A.append(gouge_le(a, seed, tag + "-alt", a.gouge_alt)[0])
+            if have_lmp:
                 L.append(lammps_le(a, seed, info, tag))
-        if a.lmp == "none":
+        if not have_lmp and not a.gouge_alt:
             return
         print(f"\nLees–Edwards, N = {a.n_le}, φ = {LE_PHI}, γ̇ = {LE_GDOT} (gouge units), k_n = {1 / LE_DELTA:g}, "
               f"μ_p = 0.3, dt = t_c·{a.dt_over_tc:g} (seeds {a.seeds})")
-        print("| quantity | gouge | LAMMPS | (gouge − LAMMPS)/σ |\n| --- | --- | --- | --- |")
-        for name, k in [("μ = ⟨σ_xy⟩/⟨σ_yy⟩", "mu"), ("p", "p"), ("σ_yy", "sigma_yy"), ("Z", "Z"), ("χ", "chi")]:
-            print(row(name, [g[k] for g in G], [l[k] for l in L]))
-        print(f"LAMMPS χ re-evaluated at end-of-step velocities: {np.mean([l['chi_end_level'] for l in L]):.4f}; "
-              f"contacts with f_N clipped to 0: {np.mean([l['clipped'] for l in L]):.4f}")
+        print(header(a, have_lmp))
+        table(a, [("μ = ⟨σ_xy⟩/⟨σ_yy⟩", "mu", "mu"), ("p", "p", "p"), ("σ_yy", "sigma_yy", "sigma_yy"), ("Z", "Z", "Z"),
+                  ("χ", "chi", "chi"), ("overlaps with f_N clipped to 0", "clipped", "clipped")], G, A, L)
+        if have_lmp:
+            print(f"LAMMPS χ re-evaluated at end-of-step velocities: {np.mean([l['chi_end_level'] for l in L]):.4f}")
 
 
 if __name__ == "__main__":
