@@ -3,6 +3,8 @@
 
     /usr/bin/python3 validation/dt_bias.py --I 1e-2 --Delta 1e-3 \
         --dt 0.2,0.1,0.05,0.02,0.01 --seeds 8 --strain 60 [--jobs 2] [--workdir dt-bias]
+    /usr/bin/python3 validation/dt_bias.py --I 1e-3 --Delta 1e-3 --dt 0.2,0.1,0.05 \
+        --seeds 16,16,16 --strain 120,60,40        # seeds and strain per dt, in the order of --dt
 
 For each dt/t_c it runs `--seeds` independent `gouge shear` points of the walls scene (N, μ_p,
 e as given; seeds differ, so the initial packings are independent), each sheared for
@@ -10,7 +12,7 @@ e as given; seeds differ, so the initial packings are independent), each sheared
 (/summary/mu_wall, the ratio of means), the bulk μ (/summary/mu) and χ (/summary/chi). Per dt:
 the mean over seeds, its error the larger of the standard error of the seed spread and the
 within-run errors combined (both estimate the same statistical error; with few seeds the
-spread is itself uncertain). The bias is
+spread is itself uncertain), or from 12 seeds on the seed spread alone. The bias is
 the difference to the smallest dt (the reference), errors in quadrature.
 
 The velocity-Verlet step with the linear law is second order (docs/work_precision.md), so the
@@ -39,10 +41,12 @@ import h5py
 import numpy as np
 
 QUANTITIES = ("mu_wall", "mu", "chi")
+MANY_SEEDS = 12  # from this many seeds per dt on, the error is the seed spread alone
 
 
 def point_path(a, dt, seed):
-    return os.path.join(a.workdir, f"I{a.I:g}_D{a.Delta:g}_N{a.n}_dt{dt:g}_s{seed}_S{a.strain:g}_T{a.transient:g}.h5")
+    return os.path.join(a.workdir,
+                        f"I{a.I:g}_D{a.Delta:g}_N{a.n}_dt{dt:g}_s{seed}_S{a.strain_of[dt]:g}_T{a.transient:g}.h5")
 
 
 def run_point(a, dt, seed):
@@ -53,7 +57,7 @@ def run_point(a, dt, seed):
         "particles.n": a.n, "particles.seed": seed, "contact.delta": a.Delta,
         "contact.mu_p": a.mu_p, "contact.restitution": a.restitution,
         "drive.inertial_number": a.I, "run.dt_over_tc": dt,
-        "run.strain_transient": a.transient, "run.strain_measure": a.strain,
+        "run.strain_transient": a.transient, "run.strain_measure": a.strain_of[dt],
         "run.sample_every": a.sample_every,
     }
     cmd = [a.gouge, "shear", a.scene, "--out", out, "-q", "--checkpoint-every", "0"]
@@ -106,12 +110,15 @@ def main():
     p.add_argument("--I", type=float, required=True)
     p.add_argument("--Delta", type=float, required=True)
     p.add_argument("--dt", required=True, help="comma-separated dt/t_c; the smallest is the reference")
-    p.add_argument("--seeds", type=int, default=8)
+    p.add_argument("--seeds", default="8",
+                   help="seeds per dt: one number, or a comma-separated list in the order of --dt")
     p.add_argument("--first-seed", type=int, default=101)
     p.add_argument("--n", type=int, default=100)
     p.add_argument("--mu-p", dest="mu_p", type=float, default=0.3)
     p.add_argument("--restitution", type=float, default=0.5)
-    p.add_argument("--strain", type=float, default=20.0, help="measured strain per seed")
+    p.add_argument("--strain", default="20",
+                   help="measured strain per seed: one number, or a comma-separated list in the order of --dt "
+                        "(a small dt costs more per strain: give it fewer strains or seeds)")
     p.add_argument("--transient", type=float, default=1.0)
     p.add_argument("--sample-every", dest="sample_every", type=float, default=0.01)
     p.add_argument("--sigma-fig", dest="sigma_fig", type=float, default=2e-3)
@@ -119,10 +126,24 @@ def main():
     p.add_argument("--nice", type=int, default=10)
     p.add_argument("--workdir", default="dt-bias")
     a = p.parse_args()
-    dts = sorted(float(x) for x in a.dt.split(","))
+    given = [float(x) for x in a.dt.split(",")]
+
+    def per_dt_list(text, kind, name):
+        v = [kind(x) for x in text.split(",")]
+        if len(v) == 1:
+            v = v * len(given)
+        if len(v) != len(given):
+            sys.exit(f"dt_bias: --{name} has {len(v)} values for {len(given)} values of --dt")
+        return dict(zip(given, v))
+
+    a.seeds_of = per_dt_list(a.seeds, int, "seeds")
+    a.strain_of = per_dt_list(a.strain, float, "strain")
+    dts = sorted(given)
     os.makedirs(a.workdir, exist_ok=True)
 
-    jobs = [(dt, a.first_seed + k) for dt in dts for k in range(a.seeds)]
+    # the dearest points (smallest dt, longest strain) first, so the pool ends with short ones
+    jobs = sorted([(dt, a.first_seed + k) for dt in dts for k in range(a.seeds_of[dt])],
+                  key=lambda j: -a.strain_of[j[0]] / j[0])
     t0 = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         list(ex.map(lambda j: run_point(a, *j), jobs))
@@ -132,7 +153,7 @@ def main():
 
     per_dt = {}
     for dt in dts:
-        vals = [read_point(point_path(a, dt, a.first_seed + k)) for k in range(a.seeds)]
+        vals = [read_point(point_path(a, dt, a.first_seed + k)) for k in range(a.seeds_of[dt])]
         row = {}
         for q in QUANTITIES:
             v = np.array([x[q][0] for x in vals])
@@ -141,18 +162,23 @@ def main():
             inside = float(math.sqrt(np.sum(within ** 2)) / len(v))
             # The seed spread is the whole statistical error of independent runs, but with a few
             # seeds it is itself uncertain (8 seeds: ±25 %); the combined within-run errors
-            # (strain halves, blocks) estimate the same thing. Use the larger.
-            row[q] = {"mean": float(v.mean()), "error": max(spread, inside), "seed_spread_error": spread,
+            # (strain halves, blocks) estimate the same thing, conservatively (the larger of two
+            # estimators; at I = 1e-3 up to 1.5x the spread of 16 seeds). Below MANY_SEEDS use the
+            # larger; from MANY_SEEDS on (uncertain by <= 20 %) the spread, the direct measurement.
+            err = spread if len(v) >= MANY_SEEDS else max(spread, inside)
+            row[q] = {"mean": float(v.mean()), "error": err, "seed_spread_error": spread,
                       "within_run_error": inside, "seeds": v.tolist()}
         per_dt[dt] = row
 
     ref = dts[0]
     out = {"I": a.I, "Delta": a.Delta, "n": a.n, "mu_p": a.mu_p, "restitution": a.restitution,
-           "seeds": a.seeds, "strain_per_seed": a.strain, "transient": a.transient,
+           "seeds": {f"{dt:g}": a.seeds_of[dt] for dt in dts},
+           "strain_per_seed": {f"{dt:g}": a.strain_of[dt] for dt in dts}, "transient": a.transient,
            "reference_dt_over_tc": ref, "sigma_fig": a.sigma_fig, "wall_seconds_this_call": wall, "cpu_seconds_this_call": cpu,
            "per_dt": {f"{dt:g}": per_dt[dt] for dt in dts}, "bias": {}, "fit": {}}
     lines = [f"I = {a.I:g}, Δ = {a.Delta:g}, N = {a.n}, μ_p = {a.mu_p:g}, e = {a.restitution:g}: "
-             f"{a.seeds} seeds × strain {a.strain:g} per dt/t_c, reference dt/t_c = {ref:g}",
+             "seeds × strain per dt/t_c: " + ", ".join(f"{dt:g}: {a.seeds_of[dt]} × {a.strain_of[dt]:g}" for dt in dts)
+             + f"; reference dt/t_c = {ref:g}",
              "", "| dt/t_c | " + " | ".join(f"⟨{q}⟩ − ref" for q in QUANTITIES) + " |",
              "| --- |" + " --- |" * len(QUANTITIES)]
     for dt in dts[1:]:
@@ -165,6 +191,10 @@ def main():
         lines.append(f"| {dt:g} | " + " | ".join(cells) + " |")
     lines.append("| ref values | " + " | ".join(
         f"{per_dt[ref][q]['mean']:.4f} ± {per_dt[ref][q]['error']:.4f}" for q in QUANTITIES) + " |")
+    lines.append("")
+    lines.append("errors per dt/t_c, seed spread / within-run: " + "; ".join(
+        f"{dt:g}: " + ", ".join(f"{q} {per_dt[dt][q]['seed_spread_error']:.2g}/{per_dt[dt][q]['within_run_error']:.2g}"
+                                for q in QUANTITIES) for dt in dts))
     lines.append("")
     for q in QUANTITIES:
         d = dts[1:]
