@@ -24,11 +24,17 @@
 // preparation is unforced. Its random numbers come from its own std::mt19937_64, seeded from
 // particles.seed, drawn in disk-index order on one thread (the same bits for any thread count);
 // the generator is part of the drive's bytes and so of the checkpoint, and the forces are part
-// of RunState. A fresh std::normal_distribution per step leaves no cached draw between steps.
+// of RunState. The normal deviates come from Boost.Random's normal_distribution (a ziggurat
+// sampler) rather than std::normal_distribution: libstdc++'s polar method costs about 2.4 times
+// as much per draw, and the draws, not the force loop, set the cost of a forced step (docs/dem.md,
+// "External noise"). A fresh distribution per step leaves no cached state between steps, so the
+// generator alone is the forcing's random state.
 // Units: F0 [p D̄], τ_f [D̄ sqrt(ρ/p)], v_e [sqrt(p/ρ)], E_e [p D̄²].
 #include <cmath>
 #include <cstdint>
 #include <random>
+
+#include <boost/random/normal_distribution.hpp>
 
 #include "gouge/dem/boundary/drive.hpp"
 #include "gouge/dem/contact/scene_contact.hpp"
@@ -59,7 +65,7 @@ struct BulkForcing {
     s.fx_ext.assign(n, 0.0);
     s.fy_ext.assign(n, 0.0);
     on = true;
-    std::normal_distribution<double> normal;
+    boost::random::normal_distribution<double> normal;
     for (int a = 0; a < s.n_free; ++a) {
       s.fx_ext[a] = amplitude * normal(rng);
       s.fy_ext[a] = amplitude * normal(rng);
@@ -72,7 +78,7 @@ struct BulkForcing {
     if (!on) return;
     const double a = std::exp(-dt / correlation_time);
     const double c = amplitude * std::sqrt(-std::expm1(-2 * dt / correlation_time));  // F0 sqrt(1 − a²)
-    std::normal_distribution<double> normal;
+    boost::random::normal_distribution<double> normal;
     for (int k = 0; k < s.n_free; ++k) {
       s.fx_ext[k] = a * s.fx_ext[k] + c * normal(rng);
       s.fy_ext[k] = a * s.fy_ext[k] + c * normal(rng);
