@@ -59,6 +59,7 @@ def v_grid(delta, k):
 
 
 _cpu_lock = threading.Lock()
+_made_now = {}  # run file -> CPU seconds, for the runs this invocation made (not reused)
 
 
 def run(gouge, out, name, scene, sets):
@@ -80,6 +81,7 @@ def run(gouge, out, name, scene, sets):
     cpu = ru.ru_utime + ru.ru_stime
     with _cpu_lock, open(cpu_path, "w") as f:
         f.write(f"{cpu:.3f}\n")
+        _made_now[path] = cpu
     return path, cpu
 
 
@@ -205,7 +207,7 @@ def main():
     dmus = [float(x) for x in a.delta_mus.split(",")]
     seeds = [int(x) for x in a.seeds.split(",")]
     os.makedirs(a.out, exist_ok=True)
-    cpu_total = 0.0
+    cpu_of = {}  # run file -> its CPU seconds: a file two stages share counts once
 
     # 1. mu_c per Delta
     mu_c, mu_c_err, mu_c_seeds = {}, {}, {}
@@ -215,7 +217,7 @@ def main():
         vals = []
         for s in MU_C_SEEDS:
             path, cpu = futs[(d, s)].result()
-            cpu_total += cpu
+            cpu_of[path] = cpu
             with h5py.File(path) as f:
                 vals.append(float(f["summary"]["mu_wall"][()]))
         m = sum(vals) / len(vals)
@@ -233,7 +235,7 @@ def main():
         futs = {(d, s): ex.submit(strength_run, a.gouge, a.out, d, s) for d in deltas for s in seeds}
     for (d, s), fu in futs.items():
         path, cpu = fu.result()
-        cpu_total += cpu
+        cpu_of[path] = cpu
         with h5py.File(path) as f:
             mu_s[(d, s)] = float(f["summary"]["mu_start"][()]) if "mu_start" in f["summary"] else math.nan
     print(f"\n## Static strength mu_s of the held packings (unforced ramp at {RATE_UP:g} per t_0 from 0 to 0.6)\n")
@@ -250,7 +252,7 @@ def main():
                 for d in deltas for dm in dmus for s in seeds}
         results = {k: f.result() for k, f in futs.items()}
     for res in results.values():
-        cpu_total += sum(o.cpu for o in res.values())
+        cpu_of.update({o.path: o.cpu for o in res.values()})
 
     print("\n## Brackets per seed (V*: geometric mean of the ends)\n")
     print("| Delta | delta_mu | mu_hold | seed | V held | V yielded | V*/Delta | I_last held | I_last yielded | "
@@ -432,7 +434,7 @@ def main():
                 jobs.append((s, V, res[br[0]], ex.submit(run, a.gouge, a.out, name, STRESS_SCENE, sets)))
         for s, V, o, f in jobs:
             path, cpu = f.result()
-            cpu_total += cpu
+            cpu_of[path] = cpu
             with h5py.File(path) as h:
                 ts = h["timeseries"]
                 t, I, ph = ts["time"][:], ts["I"][:], ts["stress_phase"][:]
@@ -468,7 +470,8 @@ def main():
         print("    " + " ".join(cmd[1:]))
         for line in (r.stdout.strip() or r.stderr.strip()).splitlines():
             print("    " + line)
-    print(f"\nCPU time of all runs (user + system, as measured when each ran): {cpu_total / 60:.1f} min")
+    print(f"\nCPU time (user + system) of the {len(_made_now)} runs made now: {sum(_made_now.values()) / 60:.1f} min; "
+          f"of all {len(cpu_of)} runs used, reused ones as measured when they ran: {sum(cpu_of.values()) / 60:.1f} min")
 
 
 if __name__ == "__main__":
