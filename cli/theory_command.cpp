@@ -43,6 +43,7 @@ struct Param {
 
 class Grid {
  public:
+  std::string law = "linear";  // --law of the closure's models (not a numeric grid column)
   void add(CLI::App* app, const std::string& flag, const std::string& column, const std::string& default_text,
            const std::string& help) {
     params_.push_back(std::make_unique<Param>(Param{flag, column, default_text, {}}));
@@ -70,7 +71,11 @@ class Grid {
       }
     }
     for (auto& p : params_) p->values = th::io::parse_range(p->flag, p->text);
+    // a parameter file calibrated on Hertz runs says so; --law on the command line wins
+    if (const auto it = file_.provenance.find("law"); it != file_.provenance.end() && law_option_ && law_option_->count() == 0)
+      law = it->second;
   }
+  CLI::Option* law_option_ = nullptr;
   // A value a scalar option takes from the file when its flag was not given.
   void from_file(CLI::App* app, const std::string& flag, const std::string& key, double& value) {
     if (app->get_option(flag)->count() > 0) return;
@@ -216,6 +221,7 @@ void add_solver(CLI::App* app, SolverArgs& s) {
 void provenance(th::io::Table& t, const std::string& command, const Grid& g, const SolverArgs& s) {
   t.text_attributes.push_back({"command", "gouge theory " + command});
   g.describe(t);
+  if (g.law != "linear") t.text_attributes.push_back({"law", g.law});
   t.number_attributes.push_back({"tol", s.tol});
   t.number_attributes.push_back({"max_iter", static_cast<double>(s.max_iter)});
 }
@@ -236,6 +242,11 @@ void add_closure_params(CLI::App* app, Grid& g) {
   g.add(app, "--C-R", "C_R", "1", "prefactor of Eq. 4, R = C_R Q L^2 s^2");
   g.add(app, "--C-L", "C_L", "1", "prefactor of Eq. 5, L_T = C_L/chi");
   g.add(app, "--C-chi", "C_chi", "1", "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2)");
+  g.law_option_ = app->add_option("--law", g.law,
+                  "contact law of the noise force: linear (delta_f = R^(1/2), Eq. 6) or hertz (delta_f = (5R/4)^(3/5), "
+                  "so chi - chi_c = C_chi/2 R^(3(1+theta_s)/5); docs/theory.md)")
+      ->check(CLI::IsMember({"linear", "hertz"}))
+      ->capture_default_str();
 }
 
 th::ClosureParams closure_params(const Grid& g) {
@@ -247,6 +258,7 @@ th::ClosureParams closure_params(const Grid& g) {
   p.C_R = g["C_R"];
   p.C_L = g["C_L"];
   p.C_chi = g["C_chi"];
+  p.law = th::parse_contact_law("--law", g.law.c_str());
   return p;
 }
 
@@ -488,7 +500,7 @@ th::FrictionLaw make_law(const Grid& g, const LawArgs& a, const th::SolverOption
   if (a.chi == "closure") {
     chi = th::ClosureChi{c};
   } else if (a.chi == "finite-size") {
-    chi = th::FiniteSizeChi{{c.Delta, c.Q, c.theta_s, c.chi_c, g["C"]}};
+    chi = th::FiniteSizeChi{{c.Delta, c.Q, c.theta_s, c.chi_c, g["C"], c.law}};
   } else if (a.chi == "noise") {
     chi = th::NoiseChi{{c, g["V"], g["C_ext"]}};
   } else {

@@ -8,6 +8,7 @@
 #include "gouge/theory/closure.hpp"
 #include "gouge/theory/exponents.hpp"
 #include "gouge/theory/finite_size.hpp"
+#include "gouge/support/error.hpp"
 
 using namespace gouge::theory;
 using Catch::Matchers::WithinAbs;
@@ -198,4 +199,113 @@ TEST_CASE("Eq. A.2 is the closure with C = (C_chi/2)^{2/(1+theta_s)} C_R C_L^2",
       }
     }
   }
+}
+
+// ---- Hertzian contacts (exponents.hpp): δf = (5R/4)^{3/5}, ν = 3(1+θ_s)/5 ------------------
+
+TEST_CASE("Hertz closure, chi_c = 0: log-derivatives are the Hertz exponents", "[validation]") {
+  const SolverOptions tight{1e-14, 200};
+  for (double th : thetas) {
+    const Exponents e = exponents(th, ContactLaw::hertz);
+    // the closed forms: ν = 3(1+θ)/5, γ = 2/(1+2ν), α = 2ν/(1+2ν), β = (6/5)/(1+2ν)
+    const double nu = 0.6 * (1 + th), d = 1 + 2 * nu;
+    CHECK_THAT(e.alpha, WithinRel(2 * nu / d, 1e-15));
+    CHECK_THAT(e.gamma, WithinRel(2 / d, 1e-15));
+    CHECK_THAT(e.beta, WithinRel(1.2 / d, 1e-15));
+    CHECK_THAT(sliding_exponent(th, ContactLaw::hertz) / sliding_exponent(th), WithinRel(1.2, 1e-15));
+    ClosureParams p;
+    p.law = ContactLaw::hertz;
+    p.theta_s = th;
+    p.Delta = 1e-4;
+    p.Q = 30.0;
+    p.C_R = 2.0;
+    p.C_L = 0.7;
+    p.C_chi = 1.5;
+    for (double s : svals) {
+      INFO("theta_s = " << th << ", s = " << s);
+      const double h = 1e-3;
+      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).chi; }), WithinAbs(e.alpha, 1e-8));
+      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).L_T; }), WithinAbs(-e.alpha, 1e-8));
+      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).R; }), WithinAbs(e.gamma, 1e-8));
+      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).delta_f; }), WithinAbs(e.beta, 1e-8));
+    }
+  }
+  // θ_s = −1/3: ν = 2/5, α = 4/9, γ = 10/9, β = 2/3 (linear: 1/3, 2/5, 6/5, 3/5)
+  const Exponents h = exponents(-1.0 / 3.0, ContactLaw::hertz);
+  CHECK_THAT(h.alpha, WithinRel(4.0 / 9.0, 1e-14));
+  CHECK_THAT(h.gamma, WithinRel(10.0 / 9.0, 1e-14));
+  CHECK_THAT(h.beta, WithinRel(2.0 / 3.0, 1e-14));
+}
+
+TEST_CASE("Hertz closure: amplitudes, delta_f = (5R/4)^(3/5), Eq. 8 with nu = 3(1+theta_s)/5", "[validation]") {
+  for (double th : thetas) {
+    ClosureParams p;
+    p.law = ContactLaw::hertz;
+    p.theta_s = th;
+    p.Delta = 3e-5;
+    p.Q = 0.2;
+    p.C_R = 5.0;
+    p.C_L = 0.3;
+    p.C_chi = 2.5;
+    const double nu = 0.6 * (1.0 + th), I = 2e-4;
+    const double s = I / std::pow(p.Delta, 0.25);
+    const double K = p.C_R * p.C_L * p.C_L * p.Q;
+    const double chi = std::pow(0.5 * p.C_chi * std::pow(K * s * s, nu), 1.0 / (1.0 + 2.0 * nu));
+    const ClosureSolution r = solve_closure(I, p);
+    INFO("theta_s = " << th);
+    REQUIRE(r.converged);
+    CHECK_THAT(r.chi, WithinRel(chi, 1e-13));
+    CHECK_THAT(r.L_T, WithinRel(p.C_L / chi, 1e-13));
+    CHECK_THAT(r.R, WithinRel(K * s * s / (chi * chi), 1e-13));
+    CHECK_THAT(r.delta_f, WithinRel(std::pow(1.25 * r.R, 0.6), 1e-14));
+    CHECK_THAT(r.chi - p.chi_c, WithinRel(0.5 * p.C_chi * std::pow(r.R, nu), 1e-13));
+    CHECK(r.residual < 1e-13);
+  }
+}
+
+TEST_CASE("Hertz closure, chi_c > 0: log-slope matches the implicit derivative, and tends to the Hertz alpha",
+          "[validation]") {
+  const SolverOptions tight{1e-15, 200};
+  for (double th : thetas) {
+    ClosureParams p;
+    p.law = ContactLaw::hertz;
+    p.theta_s = th;
+    p.chi_c = 0.05;
+    const double nu = 0.6 * (1.0 + th);
+    for (double s : {1e-8, 1e-4, 1e-2, 1.0, 1e3, 1e8}) {
+      INFO("theta_s = " << th << ", s = " << s);
+      const double I = s * std::pow(p.Delta, 0.25);
+      const double chi = solve_closure(I, p, tight).chi;
+      const double expect = 2.0 * nu / (chi / (chi - p.chi_c) + 2.0 * nu);
+      const double slope = log_slope(s, p.Delta, 1e-4, [&](double J) { return solve_closure(J, p, tight).chi; });
+      CHECK_THAT(slope, WithinAbs(expect, 1e-7));
+      // asymptotically (χ ≫ χ_c) the power law of the Hertz exponents
+      if (s >= 1e8 && th > -0.9) CHECK_THAT(slope, WithinAbs(exponents(th, ContactLaw::hertz).alpha, 1e-3));
+    }
+  }
+}
+
+TEST_CASE("contact law: the linear default is the law-free closure bit for bit", "[validation]") {
+  for (double th : thetas) {
+    const Exponents a = exponents(th), b = exponents(th, ContactLaw::linear);
+    const double d = 2.0 + th;
+    CHECK(a.alpha == (1.0 + th) / d);
+    CHECK(a.gamma == 2.0 / d);
+    CHECK(a.beta == 1.0 / d);
+    CHECK(b.alpha == a.alpha);
+    CHECK(sliding_exponent(th) == 0.5 * (1.0 + th));
+    CHECK(closure_degree(th) == 2.0 + th);
+    ClosureParams p, q;
+    p.theta_s = q.theta_s = th;
+    p.chi_c = q.chi_c = 0.02;
+    q.law = ContactLaw::linear;
+    for (double I : {1e-6, 1e-3, 1e-1}) {
+      const ClosureSolution x = solve_closure(I, p), y = solve_closure(I, q);
+      CHECK(x.chi == y.chi);
+      CHECK(x.R == y.R);
+      CHECK(x.delta_f == std::exp(0.5 * std::log(x.R)));
+    }
+  }
+  CHECK(parse_contact_law("law", "hertz") == ContactLaw::hertz);
+  CHECK_THROWS_AS(parse_contact_law("law", "hooke"), gouge::ConfigError);
 }

@@ -48,8 +48,9 @@ RootResult solve_sliding_fraction(double ln_A, double nu, double chi_c, const So
 
 std::string point(double I, const ClosureParams& p) {
   return fmt::format("I={:.17g} Delta={:.17g} Q={:.17g} theta_s={:.17g} chi_c={:.17g} C_R={:g} "
-                     "C_L={:g} C_chi={:g}",
-                     I, p.Delta, p.Q, p.theta_s, p.chi_c, p.C_R, p.C_L, p.C_chi);
+                     "C_L={:g} C_chi={:g}{}",
+                     I, p.Delta, p.Q, p.theta_s, p.chi_c, p.C_R, p.C_L, p.C_chi,
+                     p.law == ContactLaw::linear ? "" : " law=hertz");
 }
 
 }  // namespace detail
@@ -58,7 +59,7 @@ ClosureSolution solve_closure(double I, const ClosureParams& p, const SolverOpti
   check::positive("I", I);
   p.validate();
   opts.validate();
-  const double nu = 0.5 * (1.0 + p.theta_s);
+  const double nu = p.nu();
   const double ln_s = std::log(I) - 0.25 * std::log(p.Delta);
   // ln(K s²), K = C_R C_L² Q: R = K s² / χ² from Eqs. 4–5 with L = L_T.
   const double ln_Ks2 = std::log(p.C_R) + 2.0 * std::log(p.C_L) + std::log(p.Q) + 2.0 * ln_s;
@@ -73,7 +74,7 @@ ClosureSolution solve_closure(double I, const ClosureParams& p, const SolverOpti
   out.L_T = p.C_L / out.chi;
   const double ln_R = ln_Ks2 - 2.0 * ln_chi;
   out.R = std::exp(ln_R);
-  out.delta_f = std::exp(0.5 * ln_R);
+  out.delta_f = std::exp(ln_noise_force(ln_R, p.law));
   out.iterations = root.iterations;
   out.converged = root.converged;
   // Residual of Eq. 8 re-evaluated from the returned χ and R (not the solver's form).

@@ -31,7 +31,7 @@ NoiseSolution solve_external_noise(double I, const NoiseParams& p, const SolverO
   p.validate();
   const ClosureParams& c = p.closure;
   const ClosureSolution quiet = solve_closure(I, c, opts);
-  const double nu = 0.5 * (1.0 + c.theta_s);
+  const double nu = c.nu();
   const double ln_R_ext = p.V > 0.0 ? std::log(p.C_ext) + 2.0 * (std::log(p.V) - std::log(c.Delta))
                                     : -std::numeric_limits<double>::infinity();
   const double ln_Ks2 = std::log(c.C_R) + 2.0 * std::log(c.C_L) + std::log(c.Q) + 2.0 * std::log(quiet.s);
@@ -66,7 +66,7 @@ NoiseSolution solve_external_noise(double I, const NoiseParams& p, const SolverO
   out.R = std::exp(ln_R_of(r));
   out.chi = std::exp(ln_chi(r));
   out.L_T = c.C_L / out.chi;
-  out.delta_f = std::exp(0.5 * r);
+  out.delta_f = std::exp(ln_noise_force(r, c.law));
   out.iterations = quiet.iterations + root.iterations;
   out.converged = quiet.converged && root.converged;
   out.residual = std::max(quiet.residual, std::abs(r - log_add(std::log(out.R), ln_R_ext)));
@@ -77,7 +77,7 @@ NoiseSolution solve_external_noise(double I, const NoiseParams& p, const SolverO
 
 double noise_chi_at_rest(const NoiseParams& p) {
   p.validate();
-  const double nu = 0.5 * (1.0 + p.closure.theta_s);
+  const double nu = p.closure.nu();
   return p.closure.chi_c + 0.5 * p.closure.C_chi * std::pow(p.R_ext(), nu);
 }
 
@@ -87,7 +87,7 @@ double crossover_inertial_number(const NoiseParams& p) {
   const ClosureParams& c = p.closure;
   const double ln_C = std::log(4.0 * c.C_R * c.C_L * c.C_L / (c.C_chi * c.C_chi));
   const double ln_R_ext = std::log(p.C_ext) + 2.0 * (std::log(p.V) - std::log(c.Delta));
-  const double ln_s = 0.5 * ((2.0 + c.theta_s) * ln_R_ext - ln_C - std::log(c.Q));
+  const double ln_s = 0.5 * (closure_degree(c.theta_s, c.law) * ln_R_ext - ln_C - std::log(c.Q));
   return std::exp(0.25 * std::log(c.Delta) + ln_s);
 }
 

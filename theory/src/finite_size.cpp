@@ -21,7 +21,7 @@ FiniteSizeSolution solve_finite_size(double I, const FiniteSizeParams& p, const 
   check::positive("I", I);
   p.validate();
   opts.validate();
-  const double nu = 0.5 * (1.0 + p.theta_s);
+  const double nu = sliding_exponent(p.theta_s, p.law);
   const double ln_s = std::log(I) - 0.25 * std::log(p.Delta);
   const double ln_rhs = std::log(p.C) + std::log(p.Q) + 2.0 * ln_s;
   // Multiplying ln(Eq. A.2) by ν: y + 2ν ln χ = ν ln(C Q s²), y = ln(χ − χ_c).

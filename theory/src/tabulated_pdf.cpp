@@ -67,9 +67,12 @@ TabulatedClosureSolution solve_tabulated_closure(double I, const ClosureParams& 
   P.validate();
   TabulatedClosureSolution out;
   out.s = scaling_variable(I, p.Delta);
-  // δf = R^{1/2} = sqrt(C_R Q) C_L s / χ  (Eqs. 4–6).
-  const double k = std::sqrt(p.C_R * p.Q) * p.C_L * out.s;
-  auto delta_f = [&](double chi) { return k / chi; };
+  // δf = R^{1/2} = sqrt(C_R Q) C_L s / χ  (Eqs. 4–6); Hertz: δf = (5R/4)^{3/5} = k χ^{−6/5}.
+  const bool linear = p.law == ContactLaw::linear;
+  const double two_b = 2.0 * noise_force_exponent(p.law);
+  const double k = linear ? std::sqrt(p.C_R * p.Q) * p.C_L * out.s
+                          : std::exp(ln_noise_force(std::log(p.C_R * p.Q * p.C_L * p.C_L) + 2.0 * std::log(out.s), p.law));
+  auto delta_f = [&](double chi) { return linear ? k / chi : k * std::pow(chi, -two_b); };
   auto half_C = [&](double df) { return 0.5 * P.cumulative(std::min(df, P.x_max())); };
   auto where = [&] { return "Eq. 7 closure at " + detail::point(I, p); };
   // F(u) = u − ln(½ C(δf(χ_c + e^u))), increasing in u = ln(χ − χ_c).
@@ -78,7 +81,8 @@ TabulatedClosureSolution solve_tabulated_closure(double I, const ClosureParams& 
     if (!(hc > 0.0)) return u + 1e300;  // C = 0: handled by the bracket checks below
     return u - std::log(hc);
   };
-  const double chi_top = k / P.x_max();  // χ at which δf reaches the table's last edge
+  // χ at which δf reaches the table's last edge
+  const double chi_top = linear ? k / P.x_max() : std::pow(k / P.x_max(), 1.0 / two_b);
   const double half_C_max = 0.5 * P.cumulative(P.x_max());
   if (!(half_C_max > 0.0)) throw NumericalError(where() + ": the tabulated P(x) has no mass");
   double u_lo, u_hi;
@@ -106,7 +110,7 @@ TabulatedClosureSolution solve_tabulated_closure(double I, const ClosureParams& 
   out.chi = p.chi_c + std::exp(r.value);
   out.L_T = p.C_L / out.chi;
   out.R = p.C_R * p.Q * out.L_T * out.L_T * out.s * out.s;
-  out.delta_f = std::sqrt(out.R);
+  out.delta_f = linear ? std::sqrt(out.R) : std::exp(ln_noise_force(std::log(out.R), p.law));
   out.delta_f_below_table = out.delta_f < P.edges.front();
   out.iterations = r.iterations;
   out.converged = r.converged;

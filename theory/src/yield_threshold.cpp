@@ -25,7 +25,7 @@ YieldThreshold yield_threshold(double delta_mu, double mu_c, const Weakening& g,
     y.flows_without_noise = true;
     return y;
   }
-  const double nu = 0.5 * (1.0 + c.theta_s);
+  const double nu = c.nu();
   const double ln_R_ext = (std::log(y.chi - c.chi_c) - std::log(0.5 * c.C_chi)) / nu;
   const double ln_V = std::log(c.Delta) + 0.5 * (ln_R_ext - std::log(noise.C_ext));
   y.log10_V = ln_V / std::log(10.0);
