@@ -3,6 +3,7 @@
 // Thin shell over gouge_fits (fits/include/gouge/fits/*.hpp); docs/fits.md.
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "commands.hpp"
 #include "gouge/fits/analysis.hpp"
 #include "gouge/fits/chi_fit.hpp"
+#include "gouge/fits/chi_vs_R.hpp"
 #include "gouge/fits/collapse.hpp"
 #include "gouge/fits/power_law.hpp"
 #include "gouge/fits/report.hpp"
@@ -47,10 +49,57 @@ struct FitArgs {
   int bootstrap = 1000;
   std::uint64_t seed = 20170101;
   bool collapse = false, chi_form = false;
+  std::optional<double> chi_c;  // --vs R: fixed χ_c instead of the profile
 };
 
+// --vs R: Eq. 8 with ν free (chi_vs_R.hpp), one point per run, the seed as resampling group.
+void run_fit_vs_R(const FitArgs& a) {
+  if (a.quantity != "chi") throw ConfigError("--vs", "R is the abscissa of --quantity chi only (Eq. 8)");
+  if (a.collapse || a.chi_form || !a.window.empty())
+    throw ConfigError("--vs", "R takes no --collapse, --chi-form or --window (every run of the family is fitted)");
+  const fits::SweepTable table = fits::read_sweep(a.dir);
+  fmt::print("sweep {}: {} runs, {} files skipped\n", a.dir, table.runs.size(), table.skipped.size());
+  for (const auto& s : table.skipped) fmt::print("  skipped {}: {}\n", s.path.filename().string(), s.reason);
+  for (const auto& fam : fits::group_families(table)) {
+    fmt::print("\n{} ({} runs)\n", fam.label, fam.runs.size());
+    std::vector<fits::ClosurePoint> pts;
+    std::vector<double> seeds;
+    for (const fits::RunRecord* r : fam.runs) {
+      if (!r->has("chi") || !r->has("R")) {
+        fmt::print("  left out {}: no chi or R\n", r->path.filename().string());
+        continue;
+      }
+      fits::ClosurePoint c;
+      c.label = r->path.filename().string();
+      c.chi = r->get("chi").value;
+      c.chi_error = r->get("chi").error;
+      c.R = r->get("R").value;
+      c.R_error = r->get("R").error;
+      pts.push_back(c);
+      seeds.push_back(r->numbers.count("particles.seed") ? r->number("particles.seed") : static_cast<double>(pts.size()));
+    }
+    try {
+      fits::ChiVsROptions o;
+      o.bootstrap = a.bootstrap;
+      o.seed = a.seed;
+      o.chi_c = a.chi_c;
+      const fits::ChiVsRFit f = fits::fit_chi_vs_R(pts, seeds, o);
+      fmt::print("  chi - chi_c = C_chi/2 R^nu: nu = {:.4f} ± {:.4f} (at chi_c), chi_c = {:.4f} ({}), C_chi = {:.4g}, "
+                 "chi2/dof = {:.3g} ({} runs, {} seeds)\n",
+                 f.nu, f.nu_error, f.chi_c, a.chi_c ? "given" : "profiled", f.C_chi, f.chi2_per_dof(), f.n_points, f.groups);
+      fmt::print("  95% CI of nu: at chi_c [{:.4f}, {:.4f}], chi_c profiled over [{:.4f}, {:.4f}] [{:.4f}, {:.4f}], "
+                 "seed bootstrap {} ({} resamples); union [{:.4f}, {:.4f}]\n",
+                 f.ci_conditional.lo, f.ci_conditional.hi, f.chi_c_range.lo, f.chi_c_range.hi, f.ci_profile.lo,
+                 f.ci_profile.hi, interval(f.ci_bootstrap), f.bootstrap_used, f.ci.lo, f.ci.hi);
+    } catch (const ConfigError& e) {
+      fmt::print("  not fitted: {}\n", e.what());
+    }
+  }
+}
+
 void run_fit(const FitArgs& a) {
-  if (a.vs != "s" && a.vs != "I") throw ConfigError("--vs", a.vs, "s or I");
+  if (a.vs == "R") return run_fit_vs_R(a);
+  if (a.vs != "s" && a.vs != "I") throw ConfigError("--vs", a.vs, "s, I or R");
   if (a.bootstrap < 0) throw ConfigError("--bootstrap", a.bootstrap, ">= 0");
   if (a.chi_form && (a.quantity != "chi" || a.vs != "s"))
     throw ConfigError("--chi-form", "the SI fit form (Eq. A.1) is for --quantity chi --vs s");
@@ -161,7 +210,11 @@ void register_fit(CLI::App& app) {
   auto* fit = app.add_subcommand("fit", "Fit one quantity of a sweep against s = I/Delta^(1/4) (or I), per family of runs");
   fit->add_option("SWEEP_DIR", fa->dir, "folder of run files (gouge shear --out)")->required();
   fit->add_option("--quantity,-q", fa->quantity, "a /summary dataset: chi, L_T_rms, L_T_mean, R, mu, ...")->capture_default_str();
-  fit->add_option("--vs", fa->vs, "abscissa: s (= I/Delta^(1/4)) or I")->capture_default_str();
+  fit->add_option("--vs", fa->vs,
+                  "abscissa: s (= I/Delta^(1/4)), I, or R (with -q chi: Eq. 8 chi - chi_c = C_chi/2 R^nu, nu free, "
+                  "chi_c profiled, seed bootstrap)")
+      ->capture_default_str();
+  fit->add_option("--chi-c", fa->chi_c, "with --vs R: fix chi_c instead of profiling it");
   fit->add_option("--window", fa->window, "LO:HI window of the abscissa (default: automatic, docs/fits.md)");
   fit->add_option("--bootstrap", fa->bootstrap, "bootstrap resamples over runs (0: off)")->capture_default_str();
   fit->add_option("--seed", fa->seed, "seed of the bootstrap (GSL mt19937)")->capture_default_str();

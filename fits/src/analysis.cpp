@@ -33,13 +33,13 @@ std::string slug(const std::string& s) {
 }
 
 // Theory value of an exponent symbol at θ_s; nullopt when the theory predicts none.
-std::optional<double> theory_value(std::string symbol, double theta_s) {
+std::optional<double> theory_value(std::string symbol, double theta_s, theory::ContactLaw law = theory::ContactLaw::linear) {
   // an exponent on the measured collapse (…_lhat) has the same theory value as against s
   if (symbol.size() > 5 && symbol.compare(symbol.size() - 5, 5, "_lhat") == 0) symbol.resize(symbol.size() - 5);
   if (symbol.rfind("lambda_", 0) == 0) return 0.25;  // I/Δ^{1/4} (Eq. 4), whatever θ_s
   if (symbol == "theta_s") return theta_s;            // an input of the theory (from P(x)), not a prediction
   if (!(theta_s > -1 && theta_s < 0)) return std::nullopt;
-  const theory::Exponents e = theory::exponents(theta_s);
+  const theory::Exponents e = theory::exponents(theta_s, law);
   if (symbol == "alpha_chi" || symbol == "alpha_chi_form") return e.alpha;
   if (symbol == "minus_alpha_LT") return -e.alpha;
   if (symbol == "gamma_R") return e.gamma;
@@ -48,13 +48,13 @@ std::optional<double> theory_value(std::string symbol, double theta_s) {
 }
 
 void set_theory_and_z(ComparisonRow& row, double theta_default, std::optional<double> theta_hat,
-                      std::optional<double> theta_err) {
-  row.theory_default = theory_value(row.symbol, theta_default);
+                      std::optional<double> theta_err, theory::ContactLaw law = theory::ContactLaw::linear) {
+  row.theory_default = theory_value(row.symbol, theta_default, law);
   if (theta_hat && row.symbol != "theta_s") {
-    row.theory_measured = theory_value(row.symbol, *theta_hat);
+    row.theory_measured = theory_value(row.symbol, *theta_hat, law);
     if (row.theory_measured && theta_err) {
       const double h = 1e-5;
-      const auto up = theory_value(row.symbol, *theta_hat + h), dn = theory_value(row.symbol, *theta_hat - h);
+      const auto up = theory_value(row.symbol, *theta_hat + h, law), dn = theory_value(row.symbol, *theta_hat - h, law);
       row.theory_measured_error = (up && dn) ? std::abs((*up - *dn) / (2 * h)) * *theta_err : 0.0;
     }
   }
@@ -171,6 +171,7 @@ std::optional<theory::ClosureParams> ClosureCalibrationRow::closure(double Delta
   p.C_R = C_R->value;
   p.C_L = C_L->value;
   p.C_chi = chi->C_chi.value;
+  p.law = law;
   return p;
 }
 
@@ -219,6 +220,9 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
     const std::string fs = slug(fam);
     rep.families.push_back(F);
     const bool frictional = F.mu_p > 0;
+    // the contact law of the family (a family key): the theory's exponents and δf(R) follow it
+    const theory::ContactLaw law = theory::parse_contact_law(
+        "contact.law", runs.empty() ? "linear" : runs.front()->string("contact.law", "linear").c_str());
     const ThetaOut& th = thetas[fam];
     std::optional<double> theta_hat, theta_err;
     if (th.est) { theta_hat = th.est->theta_s; theta_err = th.est->error; }
@@ -279,7 +283,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           // prefactors with the theory's exponent, in the same window
           for (const auto& [tlabel, tv] : std::vector<std::pair<std::string, std::optional<double>>>{{"default", o.theta_s_default}, {"measured", theta_hat}}) {
             if (!tv) continue;
-            const auto e = theory_value(q.symbol, *tv);
+            const auto e = theory_value(q.symbol, *tv, law);
             if (!e) continue;
             try {
               rep.prefactors.push_back({fam, q.pre, *tv, calibrate_prefactor(p, *e, f.window)});
@@ -291,7 +295,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           row.note = fmt::format("not measured: {}", e.what());
         }
       }
-      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err);
+      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err, law);
       rep.rows.push_back(row);
     }
 
@@ -329,7 +333,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           row.note = fmt::format("not measured: {}", e.what());
         }
       }
-      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err);
+      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err, law);
       rep.rows.push_back(row);
     }
 
@@ -372,7 +376,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           row.note = fmt::format("not measured: {}", e.what());
         }
       }
-      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err);
+      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err, law);
       // The summary uses the exponent on the measured collapse when it was measured, else the
       // one against s = I/Δ^{1/4}.
       for (auto& other : rep.rows)
@@ -415,7 +419,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           col.note = "not measured (see notes)";
         }
       }
-      for (auto* r : {&dep, &col}) { set_theory_and_z(*r, o.theta_s_default, theta_hat, theta_err); rep.rows.push_back(*r); }
+      for (auto* r : {&dep, &col}) { set_theory_and_z(*r, o.theta_s_default, theta_hat, theta_err, law); rep.rows.push_back(*r); }
     }
 
     // SI χ fit form.
@@ -439,7 +443,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
         for (const auto& tv : {std::optional<double>(o.theta_s_default), theta_hat}) {
           if (!tv || !(*tv > -1 && *tv < 0)) continue;
           try {
-            rep.prefactors.push_back({fam, "CQ_A2", *tv, calibrate_finite_size(p, *tv, chi_form_fit->chi_c)});
+            rep.prefactors.push_back({fam, "CQ_A2", *tv, calibrate_finite_size(p, *tv, chi_form_fit->chi_c, 0.95, law)});
           } catch (const std::exception& e) {
             rep.notes.push_back(fmt::format("{}: Eq. A.2 calibration at θ_s = {:g}: {}", fam, *tv, e.what()));
           }
@@ -448,7 +452,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
         rep.notes.push_back(fmt::format("{}: chi fit form (Eq. A.1) not fitted: {}", fam, e.what()));
         row.note = fmt::format("not measured: {}", e.what());
       }
-      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err);
+      set_theory_and_z(row, o.theta_s_default, theta_hat, theta_err, law);
       rep.rows.push_back(row);
     }
 
@@ -501,6 +505,8 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
         }
       };
       ClosureCalibrationOptions co;
+      co.law = law;
+      cal.law = law;
       co.confidence = o.power_law.confidence;
       co.bootstrap = o.power_law.bootstrap;
       std::vector<ClosurePoint> with_Q;
@@ -523,6 +529,12 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
             if (pr.label == th.est->runs_used[i]) windows.push_back({pr.label, pr.pdf, th.est->fits[i].window});
         try {
           cal.C_chi_pdf = C_chi_from_pdf(windows, th.est->theta_s, th.est->error, co.confidence);
+          if (law == theory::ContactLaw::hertz) {
+            // Eq. 7 with δf = (5R/4)^{3/5}: ½ A_P δf^{1+θ_s}/(1+θ_s) = ½ C_χ R^ν with C_χ = A_P (5/4)^ν/(1+θ_s)
+            const double f = std::pow(1.25, theory::sliding_exponent(th.est->theta_s, law));
+            cal.C_chi_pdf->C_chi *= f;
+            cal.C_chi_pdf->ci = {cal.C_chi_pdf->ci.lo * f, cal.C_chi_pdf->ci.hi * f};
+          }
           if (cal.chi) cal.z_C_chi = log_distance(cal.chi->C_chi.value, cal.chi->C_chi.log_error, cal.C_chi_pdf->C_chi, cal.C_chi_pdf->log_error);
         } catch (const std::exception& e) {
           cal.notes.push_back(fmt::format("C_chi from P(x) not computed: {}", e.what()));
@@ -550,7 +562,8 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       if (cal.C_L) put("C_L", cal.C_L->value, cal.C_L->ci, fmt::format("L_T against 1/chi (Eq. 5), {} runs of {}", cal.C_L->n_points, where));
       if (cal.chi) {
         put("C_chi", cal.chi->C_chi.value, cal.chi->C_chi.ci,
-            fmt::format("chi = chi_c + C_chi/2 R^((1+theta_s)/2) (Eq. 8), theta_s = {:.4f}, {} runs of {}", cal.theta_s,
+            fmt::format("chi = chi_c + C_chi/2 R^({}) (Eq. 8), theta_s = {:.4f}, {} runs of {}",
+                        law == theory::ContactLaw::linear ? "(1+theta_s)/2" : "3(1+theta_s)/5, Hertz law", cal.theta_s,
                         cal.chi->C_chi.n_points, where));
         put("chi_c", cal.chi->chi_c, cal.chi->chi_c_ci,
             cal.chi->chi_c_fitted ? fmt::format("fitted with C_chi (Eq. 8), {}", where) : fmt::format("fixed at 0 ({}), {}", cal.chi->note, where));
@@ -567,7 +580,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
         // Eq. A.2 with the same χ_c as the closure's, so one file holds one χ_c
         if (cal.chi && cal.Q) {
           try {
-            const Prefactor cq = calibrate_finite_size(quantity_points(runs, "chi", true, nullptr), cal.theta_s, cal.chi->chi_c, co.confidence);
+            const Prefactor cq = calibrate_finite_size(quantity_points(runs, "chi", true, nullptr), cal.theta_s, cal.chi->chi_c, co.confidence, law);
             put("C", cq.value / *cal.Q, Interval{cq.ci.lo / *cal.Q, cq.ci.hi / *cal.Q},
                 fmt::format("Eq. A.2 prefactor C Q / Q, Q = {:.6g}, theta_s = {:.4f}, chi_c = {:.4g}, {}", *cal.Q, cal.theta_s, cal.chi->chi_c, where));
           } catch (const std::exception& ex) {
@@ -577,6 +590,8 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
       }
       cal.params.provenance["sweep"] = table.dir.string();
       cal.params.provenance["family"] = fam;
+      // read back by `gouge theory --params` as the default of --law
+      if (law != theory::ContactLaw::linear) cal.params.provenance["law"] = theory::contact_law_name(law);
       cal.params.provenance["written_by"] = "gouge report; docs/fits.md, section on the closure's prefactors";
       if (!cal.params.entries.empty()) cal.params_file = fmt::format("theory_params_{}.toml", fs);
       calibration = cal;
@@ -602,12 +617,13 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
         if (r->has("R") && std::isfinite(r->get("R").value) && r->get("R").value > 0) {
           const Measured& R = r->get("R");
           try {
-            e.chi_eq7_measured_R = e.chi_c + theory::eq7_sliding_excess(P, std::sqrt(R.value));
+            auto df = [law](double R) { return law == theory::ContactLaw::linear ? std::sqrt(R) : std::exp(theory::ln_noise_force(std::log(R), law)); };
+            e.chi_eq7_measured_R = e.chi_c + theory::eq7_sliding_excess(P, df(R.value));
             // the prediction's own 1σ from R's (δf = R^{1/2}), by central differences
             double sp = 0;
             if (std::isfinite(R.error) && R.error > 0 && R.error < R.value) {
-              const double hi = theory::eq7_sliding_excess(P, std::sqrt(R.value + R.error));
-              const double lo = theory::eq7_sliding_excess(P, std::sqrt(R.value - R.error));
+              const double hi = theory::eq7_sliding_excess(P, df(R.value + R.error));
+              const double lo = theory::eq7_sliding_excess(P, df(R.value - R.error));
               sp = 0.5 * (hi - lo);
             }
             e.eq7_error = sp;
@@ -625,6 +641,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           cp.C_R = calibration->C_R->value;
           cp.C_L = calibration->C_L->value;
           cp.theta_s = calibration->theta_s;  // not used by the tabulated closure
+          cp.law = law;
           try {
             const auto sol = theory::solve_tabulated_closure(e.I, cp, P);
             if (sol.converged) {
@@ -717,6 +734,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           fp.theta_s = pr.theta_s;
           fp.chi_c = chi_form_fit->chi_c;
           fp.C = pr.c.value;
+          fp.law = law;
           try {
             spec.series.push_back(line_of(fmt::format("theory Eq. A.2, θ_s = {:.3f}, χ_c = {:.3g}, CQ = {:.3g}", pr.theta_s, fp.chi_c, fp.C),
                                           lo, hi, [fp](double x) { return theory::solve_finite_size(x, fp).chi; }));

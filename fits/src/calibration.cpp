@@ -57,11 +57,11 @@ Prefactor calibrate_prefactor(const Points& in, double exponent, const std::opti
   return weighted_log_prefactor(z, w, exponent, confidence);
 }
 
-Prefactor calibrate_finite_size(const Points& p, double theta_s, double chi_c, double confidence) {
+Prefactor calibrate_finite_size(const Points& p, double theta_s, double chi_c, double confidence, theory::ContactLaw law) {
   validate_points(p, "finite-size calibration (Eq. A.2)", true);
   if (!(theta_s > -1 && theta_s < 0)) throw ConfigError("theta_s", theta_s, "(-1, 0)");
   if (!(chi_c >= 0 && chi_c < 1)) throw ConfigError("chi_c", chi_c, "[0, 1)");
-  const double q = 2.0 / (1.0 + theta_s);
+  const double q = law == theory::ContactLaw::linear ? 2.0 / (1.0 + theta_s) : 1.0 / theory::sliding_exponent(theta_s, law);
   std::vector<double> z, w;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double chi = p.y[i], d = chi - chi_c;

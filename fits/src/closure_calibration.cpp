@@ -163,7 +163,7 @@ ChiCalibration calibrate_C_chi(const std::vector<ClosurePoint>& runs, double the
   if (!(theta_s > -1 && theta_s < 0)) throw ConfigError("theta_s", theta_s, "(-1, 0)");
   const std::string what = "C_chi calibration (Eq. 8)";
   if (runs.size() < 2) throw ConfigError(what, fmt::format("needs at least 2 runs, got {}", runs.size()));
-  const double nu = 0.5 * (1 + theta_s);
+  const double nu = theory::sliding_exponent(theta_s, o.law);
   std::vector<double> x, y, sy2, sx_rel2;
   for (const auto& r : runs) {
     need_positive(r, "chi", r.chi, r.chi_error);

@@ -89,6 +89,7 @@ struct PrefactorRow {
 struct ClosureCalibrationRow {
   std::string family;
   double theta_s = 0;                 // θ_s used for C_χ and written to the file
+  theory::ContactLaw law = theory::ContactLaw::linear;  // the family's contact.law (ν of Eq. 8)
   bool theta_s_measured = false;      // false: the default −1/3 (no P(x) in the family)
   std::optional<double> Q;            // the family's quality factor (/info/Q, one value)
   std::optional<ClosurePrefactor> C_R, C_L;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "gouge/fits/points.hpp"
+#include "gouge/theory/exponents.hpp"
 
 namespace gouge::fits {
 
@@ -27,7 +28,9 @@ struct Prefactor {
 // points with χ − χ_c > 2σ_χ of z = ln(χ²(χ − χ_c)^{2/(1+θ_s)}) − 2 ln s, σ_z by first-order
 // propagation of σ_χ. `exponent` holds 2 (the power of s). Throws gouge::ConfigError for
 // invalid points, θ_s outside (−1, 0), χ_c outside [0, 1), or no point above the plateau.
-Prefactor calibrate_finite_size(const Points& s_chi, double theta_s, double chi_c, double confidence = 0.95);
+// law: the exponent 2/(1+θ_s) of Eq. A.2 is 1/ν, ν = 3(1+θ_s)/5 for the Hertz law (theory/exponents.hpp).
+Prefactor calibrate_finite_size(const Points& s_chi, double theta_s, double chi_c, double confidence = 0.95,
+                                theory::ContactLaw law = theory::ContactLaw::linear);
 
 // Throws gouge::ConfigError for invalid points or an empty window.
 Prefactor calibrate_prefactor(const Points& p, double exponent, const std::optional<Window>& window = std::nullopt,

@@ -21,6 +21,7 @@
 
 #include "gouge/fits/points.hpp"
 #include "gouge/fits/sweep.hpp"
+#include "gouge/theory/exponents.hpp"
 
 namespace gouge::fits {
 
@@ -35,6 +36,8 @@ struct ClosureCalibrationOptions {
   double confidence = 0.95;
   int bootstrap = 1000;          // resamples over runs; 0 turns the bootstrap off
   std::uint64_t seed = 20170104; // GSL mt19937 seed
+  // ν of Eq. 8: (1+θ_s)/2 (linear), 3(1+θ_s)/5 (Hertz; theory/exponents.hpp)
+  theory::ContactLaw law = theory::ContactLaw::linear;
 };
 
 struct ClosurePrefactor {
