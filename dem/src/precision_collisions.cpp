@@ -109,17 +109,19 @@ HeadOn hertz_head_on_impl(double restitution, double dt_over_tc, double onset_ph
   return out;
 }
 
-template <class Law>
-Oblique oblique_impl(double restitution, double mu, double vt_over_vn, double dt_over_tc, double g0, double delta) {
-  const double m = kPi * kR * kR;
-  const auto cp = normal_contact_parameters(delta, restitution, m, m);
-  const double dt = dt_over_tc * cp.t_c;
+// make_law(dt) builds the law at time step dt; t_c is the collision time dt is a fraction of,
+// zeta the pair damping the list builder turns into η (both laws' HertzContactParameters /
+// NormalContactParameters::zeta).
+template <class Law, class MakeLaw>
+Oblique oblique_impl(const MakeLaw& make_law_at, double t_c, double zeta, double mu, double vt_over_vn,
+                     double dt_over_tc, double g0) {
+  const double dt = dt_over_tc * t_c;
   const double vn = 0.01, vt = vt_over_vn * vn;
   const double t_on = g0 / vn;
   RunState s = make_state({5.0, 5.0 + 2 * kR + g0}, {5.0 - 0.5 * vt * t_on, 5.0 + 0.5 * vt * t_on}, {kR, kR}, 20.0);
   s.vx = {0.5 * vn, -0.5 * vn};
   s.vy = {0.5 * vt, -0.5 * vt};
-  Simulation<Law, LeesEdwards> sim(s, make_law<Law>(delta, mu, 0.5, dt), fixed_box(), cp.zeta, 0.3);
+  Simulation<Law, LeesEdwards> sim(s, make_law_at(dt), fixed_box(), zeta, 0.3);
   sim.initialize();
   auto g_t = [&] {
     const double dx = s.x[0] - s.x[1], dy = s.y[0] - s.y[1];
@@ -129,9 +131,11 @@ Oblique oblique_impl(double restitution, double mu, double vt_over_vn, double dt
   // g_t just before the first and just after the last step in contact (free flight, where the
   // frame of the pair is the contact's own to O(v dt/R))
   Oblique o;
+  o.t_c = t_c;
+  o.dt = dt;
   bool touched = false, released = false;
   ContactSample cs;
-  const double t_end = g0 / vn + 3 * cp.t_c;
+  const double t_end = g0 / vn + 3 * t_c;
   while (s.time < t_end) {
     if (!touched) o.g_t_before = g_t();
     cs.reset();
@@ -141,6 +145,10 @@ Oblique oblique_impl(double restitution, double mu, double vt_over_vn, double dt
     if (touched && !released && cs.n_contacts == 0) {
       released = true;
       o.g_t_after = g_t();
+      o.vx_after = s.vx[0] - s.vx[1];
+      o.vy_after = s.vy[0] - s.vy[1];
+      o.omega0_after = s.omega[0];
+      o.omega1_after = s.omega[1];
     }
     const double dx = s.x[0] - s.x[1], dy = s.y[0] - s.y[1];
     const double r = std::hypot(dx, dy);
@@ -170,9 +178,33 @@ HeadOn hertz_head_on(double restitution, double dt_over_tc, double onset_phase, 
   return hertz_head_on_impl<HertzFrictionlessElastic>(restitution, dt_over_tc, onset_phase, v0, delta);
 }
 
-Oblique oblique(double restitution, double mu_p, double vt_over_vn, double dt_over_tc, double g0, double delta) {
-  if (restitution < 1) return oblique_impl<FrictionalDamped>(restitution, mu_p, vt_over_vn, dt_over_tc, g0, delta);
-  return oblique_impl<FrictionalElastic>(restitution, mu_p, vt_over_vn, dt_over_tc, g0, delta);
+Oblique oblique(double restitution, double mu_p, double vt_over_vn, double dt_over_tc, double g0, double delta,
+                NormalLaw law) {
+  const double m = kPi * kR * kR;
+  if (law == NormalLaw::linear) {
+    const auto cp = normal_contact_parameters(delta, restitution, m, m);
+    auto run = [&]<class Law>() {
+      return oblique_impl<Law>([&](double dt) { return make_law<Law>(delta, mu_p, 0.5, dt); }, cp.t_c, cp.zeta, mu_p,
+                               vt_over_vn, dt_over_tc, g0);
+    };
+    if (restitution < 1) return run.template operator()<FrictionalDamped>();
+    return run.template operator()<FrictionalElastic>();
+  }
+  const auto hp = hertz_contact_parameters(delta, restitution, m, m);
+  const double t_c = hertz_contact_time(hp.tau_c, hp.k_h, 0.5 * m, 0.01);  // at the approach speed
+  auto run = [&]<class Law>() {
+    auto make = [&](double dt) {
+      Law l;
+      l.k_h = hp.k_h;
+      l.kt_over_kn = 0.5;
+      l.mu_p = mu_p;
+      l.dt = dt;
+      return l;
+    };
+    return oblique_impl<Law>(make, t_c, hp.zeta, mu_p, vt_over_vn, dt_over_tc, g0);
+  };
+  if (restitution < 1) return run.template operator()<HertzFrictionalDamped>();
+  return run.template operator()<HertzFrictionalElastic>();
 }
 
 double roll_off_slip_angle_rigid(double mu_p) {

@@ -46,19 +46,26 @@ HeadOn head_on(double restitution, double dt_over_tc, double g0, double delta = 
 HeadOn hertz_head_on(double restitution, double dt_over_tc, double onset_phase, double v0, double delta = 1e-3);
 
 // Oblique collision of two small disks, approach speed 0.01, tangential speed
-// vt_over_vn·0.01 (contact-point velocity), aligned along x at touch. beta = g_t'/g_t of the
-// contact points after/before the contact.
+// vt_over_vn·0.01 (contact-point velocity), aligned along x at touch (disk 0 left of disk 1,
+// v_0 − v_1 = (0.01, vt_over_vn·0.01) before the contact, no spin). beta = g_t'/g_t of the
+// contact points after/before the contact. The law is the linear one (dt in units of its t_c)
+// or the Hertz–Mindlin one (contact/hertz_mindlin.hpp, kt_over_kn = 0.5; dt in units of the
+// Hertz collision time at the approach speed, hertz_contact_time).
+enum class NormalLaw { linear, hertz };
 struct Oblique {
   double beta = 0;
   double J_n = 0, J_t = 0;  // impulses on disk 0 along n and t [ρ D̄² sqrt(p/ρ)]
   double g_t_before = 0, g_t_after = 0;  // tangential velocity of the contact points [sqrt(p/ρ)]
+  double vx_after = 0, vy_after = 0;     // v_0 − v_1 after the contact (free flight: constant) [sqrt(p/ρ)]
+  double omega0_after = 0, omega1_after = 0;  // spins after the contact [sqrt(p/ρ)/D̄]
+  double t_c = 0, dt = 0;   // the collision time dt refers to, and dt [D̄ sqrt(ρ/p)]
   double max_ratio = 0;     // max over steps of |f_T| / (μ_p f_N)
   int contact_steps = 0, sliding_steps = 0;
   int first_sliding_step = -1;  // index among the contact steps, −1 if the contact never slid
   std::int64_t steps = 0;
 };
 Oblique oblique(double restitution, double mu_p, double vt_over_vn, double dt_over_tc, double g0 = 0.0137,
-                double delta = 1e-3);
+                double delta = 1e-3, NormalLaw law = NormalLaw::linear);
 
 // A disk of radius r starts at rest at angle phi0 from the top of a fixed disk of radius R
 // (in equilibrium overlap, tangential spring preloaded to the rolling friction), under a
