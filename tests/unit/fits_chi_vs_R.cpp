@@ -60,7 +60,7 @@ TEST_CASE("chi vs R: planted nu of both laws and chi_c recovered inside the inte
   }
 }
 
-TEST_CASE("chi vs R: exact data give nu and chi_c to the fitter's precision; fixed chi_c", "[unit]") {
+TEST_CASE("chi vs R: exact data give nu and chi_c to the fitter precision, and a fixed chi_c", "[unit]") {
   std::vector<ClosurePoint> runs;
   for (int k = 0; k < 10; ++k) {
     ClosurePoint p;
