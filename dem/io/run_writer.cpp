@@ -62,6 +62,7 @@ void write_run(const std::string& path, const Scene& scene, const RunOutput& out
       h5::set_attr(info, "forcing_amplitude", i.forcing_amplitude);
       h5::set_attr(info, "forcing_correlation_time", i.forcing_correlation_time);
       h5::set_attr(info, "forcing_energy_per_grain", i.forcing_energy_per_grain);
+      h5::set_attr(info, "forcing_V", i.forcing_V);
     }
     if (i.vibrated) {
       h5::set_attr(info, "forcing_wall_amplitude", i.wall_amplitude);

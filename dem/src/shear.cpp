@@ -543,6 +543,7 @@ RunOutput run_impl(const Scene& sc, const ProgressCallback& progress, const Chec
     info.forcing_amplitude = drive.forcing.amplitude;
     info.forcing_correlation_time = drive.forcing.correlation_time;
     info.forcing_energy_per_grain = drive.forcing.energy_per_grain(mean_free_disk_mass(s));
+    info.forcing_V = drive.forcing.V(mean_free_disk_mass(s), sc.contact.delta);
   }
   if constexpr (requires { drive.vibration; }) {
     const double m_mean = mean_free_disk_mass(s);

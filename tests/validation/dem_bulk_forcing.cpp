@@ -16,6 +16,13 @@
 
 #include "../unit/dem_helpers.hpp"
 #include "gouge/dem/boundary/bulk_forcing.hpp"
+#include "gouge/dem/io/run_writer.hpp"
+#include "gouge/dem/shear.hpp"
+#include "gouge/support/h5.hpp"
+
+#include <filesystem>
+#include <string>
+#include <unistd.h>
 
 using namespace gouge::dem;
 using namespace gouge::dem::testing;
@@ -104,4 +111,40 @@ TEST_CASE("bulk forcing: the scene's V and tau/t_c give F0 = m v_e/tau_f with V 
   const double E_e = f.energy_per_grain(m);
   CHECK_THAT(std::sqrt(E_e / (0.5 / delta)), WithinRel(V, 1e-14));
   CHECK_THAT(f.amplitude * tau_f / m, WithinRel(V / std::sqrt(m * delta), 1e-14));
+}
+
+TEST_CASE("bulk forcing: /info has F0, tau_f, E_e and the scene's V = sqrt(E_e/(1/2 k_n D^2)), in the run file too",
+          "[validation][dem]") {
+  Scene sc;
+  sc.particles.n = 32;
+  sc.particles.seed = 3;
+  sc.contact.delta = 1e-2;
+  sc.drive.mode = DriveMode::walls;
+  sc.drive.inertial_number = 0.05;
+  sc.run.strain_transient = 0.02;
+  sc.run.strain_measure = 0.05;
+  sc.run.sample_every = 0.01;
+  sc.forcing.mode = ForcingMode::bulk;
+  sc.forcing.V = 3e-3;
+  sc.forcing.correlation_time_over_tc = 2;
+  const RunOutput out = run_shear(sc);
+  const RunInfo& i = out.info;
+  CHECK(i.forced);
+  CHECK_FALSE(i.vibrated);
+  CHECK(i.forcing_correlation_time == Approx(2 * i.t_c));
+  CHECK_THAT(i.forcing_V, WithinRel(sc.forcing.V, 1e-12));
+  // 𝒱 = sqrt(E_e/(½ k_n D̄²)), k_n = 1/Δ
+  CHECK_THAT(i.forcing_V, WithinRel(std::sqrt(i.forcing_energy_per_grain / (0.5 / sc.contact.delta)), 1e-12));
+
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("gouge-bulk-info-" + std::to_string(::getpid()) + ".h5");
+  gouge::dem::io::write_run(file.string(), sc, out);
+  {
+    H5::H5File h(file.string(), H5F_ACC_RDONLY);
+    const H5::Group g = h.openGroup("/info");
+    CHECK(gouge::h5::get_attr_double(g, "forcing_V") == i.forcing_V);
+    CHECK(gouge::h5::get_attr_double(g, "forcing_energy_per_grain") == i.forcing_energy_per_grain);
+    CHECK_FALSE(g.attrExists("forcing_wall_omega"));
+  }
+  std::filesystem::remove(file);
 }

@@ -58,6 +58,7 @@ struct BulkForcing {
     const double v_e = amplitude * correlation_time / m_mean;
     return 0.5 * m_mean * v_e * v_e;
   }
+  double V(double m_mean, double delta) const { return amplitude * correlation_time / m_mean * std::sqrt(m_mean * delta); }
 
   // Switch on: stationary draws F0 N(0,1) for every free disk, mean removed.
   void start(RunState& s) {
