@@ -32,6 +32,10 @@ t_c_reference:               # /info/t_c of the runs above (bidisperse, e = 0.5,
   t_c: 0.0448399
   delta: 1.0e-3
   size_ratio: 1.4
+forcing_cost_factor:         # forcing.mode -> CPU time over the unforced run's (the same steps)
+  bulk: 1.9                  # quick noise figure: median cpu_time/estimate of its 34 forced points (> 5 CPU-s)
+                             # 1.87x that of its 10 unforced ones (0.66 and 0.70: the N = 128 rate above is low
+                             # for these runs by ~1/3, forced and unforced alike)
 memory_mb:                   # peak RSS was 18 MB for N <= 1000; generous
   base: 256
   per_1000_disks: 64

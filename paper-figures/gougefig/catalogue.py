@@ -54,6 +54,9 @@ FIGURES = {
                    claim="chi of all N collapses onto a master curve once the plateau chi_c(N) is removed."),
     "figA4b": dict(title="chi_c = chi(I -> 0) against N",
                    claim="chi_c vanishes as N -> infinity."),
+    "noise": dict(title="DEM mu(I), chi(I), R(I) under random bulk forcing V (beside Fig. 6b; not in the paper)",
+                  claim="External noise lowers mu_c; it matters for I < I_dagger ~ V^(2+theta_s) Delta^(-7/4-theta_s) "
+                        "Q^(-1/2) (Eq. 13); weak noise keeps the minimum of mu(I), strong noise (I_dagger > I*) removes it."),
     "snapshot": dict(title="Snapshot of a sheared packing (not in the paper)",
                      claim="Not a claim of the paper: a picture of the flow whose every number agrees with the run's "
                            "statistics (chi and Z counted from the dumped contacts equal the run's samples)."),
@@ -88,6 +91,12 @@ SHOWS = {
     "figA3b": "chi against s (log-log) per N with the Eq. A.1 fits of `gouge report` (grey).",
     "figA4a": "chi - chi_c(N) against s (log x, symlog y) per N, chi_c from each N's Eq. A.1 fit.",
     "figA4b": "chi_c from the Eq. A.1 fits against N (log N) with 95% intervals.",
+    "noise": "Four panels. mu, chi and R (log) against the measured I (log) of the DEM under random bulk forcing "
+             "(forcing.mode = bulk, rough walls), one colour per V/Delta, filled markers the larger Delta, open the "
+             "smaller, triangles the second restitution; seeds combined. Lines (chi, R): `gouge theory noise` at each "
+             "V and Delta, calibrated on the unforced points (solid: larger Delta, dashed: smaller). Fourth panel: "
+             "X = R(I,V)/R(I,0) - 1 against I/I_dagger with the fitted I_dagger = c0 V^a Delta^b (a collapse if Eq. 13's "
+             "scaling holds); X = 1 defines I_dagger.",
     "snapshot": "The last snapshot of the preset's `snapshot` run (`snapshot.count` > 0, docs/snapshots.md): disks "
                 "(walls' disks grey) coloured by |v - u(y)| / (gammadot D), the speed relative to the imposed "
                 "flow u(y); contacts as segments of width ~ f_N, sliding ones (Coulomb cap applied) red; the "

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import catalogue, runs as rn, sweep as sw, theory as th
 from .snapshots import figure as snapshot  # noqa: F401  (the snapshot figure, found by name in main())
+from .noise import figure as noise  # noqa: F401  (the noise figure, found by name in main())
 
 SIGMA = 3.0          # a claim is "resolved" at 3 standard errors
 PAPER_I0 = 2e-5      # the paper's smallest I (Fig. 1 caption)
@@ -110,7 +111,8 @@ def cpu_seconds(runs):
     tot = 0.0
     for r in runs:
         steps = sum(float(r.info.get(k, 0)) for k in ("steps_prepare", "steps_transient", "steps_measure"))
-        tot += r.N * steps / sw._interp_log(_RATES["particle_steps_per_second"], r.N)
+        factor = float((_RATES.get("forcing_cost_factor") or {}).get(str(r.attrs.get("forcing.mode", "none")), 1.0))
+        tot += factor * r.N * steps / sw._interp_log(_RATES["particle_steps_per_second"], r.N)
     return tot
 
 

@@ -1,7 +1,7 @@
 """Write paper-figures/FIG/README.md for every figure: what it shows, the paper's claim,
 the command, the estimated and measured cost per preset, and the verdict of the last run.
 
-    python3 -m gougefig.readmes --out OUT --gouge GOUGE
+    python3 -m gougefig.readmes --out OUT --gouge GOUGE [--figures FIG ...]
 
 Estimated cost: the dry-run model (rates.yaml and each point's steps). Measured cost: the sum
 of the CPU time Snakemake's benchmark file recorded for each of the figure's points found in
@@ -37,6 +37,8 @@ def main():
     ap.add_argument("--out", required=True, nargs="+", help="output folders of make (searched in order)")
     ap.add_argument("--gouge", required=True)
     ap.add_argument("--presets", nargs="+", default=["tiny", "quick", "paper"])
+    ap.add_argument("--figures", nargs="+", default=None,
+                    help="write only these figures' READMEs (default: every figure)")
     a = ap.parse_args()
     rates = sw.load_rates(os.path.join(HERE, "rates.yaml"))
     cache = sw.Cache(os.path.join(a.out[0], "runs", ".resolved-scenes.json"))
@@ -45,6 +47,8 @@ def main():
         preset = sw.load_preset(os.path.join(HERE, "presets", pname + ".yaml"))
         pts = sw.sweep_points(preset, REPO, a.gouge, cache)
         for fig, spec in catalogue.figures_of(preset).items():
+            if a.figures and fig not in a.figures:
+                continue
             names = {p.name: p for s in spec.get("sweeps", []) for p in pts[s]}
             est = sum(sw.estimate(p, rates)["seconds"] for p in names.values()) / 3600
             measured, found = 0.0, 0
@@ -65,6 +69,8 @@ def main():
             cost.setdefault(fig, {})[pname] = dict(points=len(names), est_h=est, measured_s=measured,
                                                    found=found, verdict=verdict)
     for fig, meta in catalogue.FIGURES.items():
+        if a.figures and fig not in a.figures:
+            continue
         lines = [f"# {fig}: {meta['title']}", "", catalogue.SHOWS[fig], "",
                  f"**The paper's claim.** {meta['claim']}", "",
                  "```sh", f"paper-figures/make {fig} --preset quick --cores 2", "```", "",
@@ -84,6 +90,19 @@ def main():
                       "C_chi and chi_c from chi against R^((1+theta_s)/2) (Eq. 8), theta_s from P(x), Q from the runs, "
                       "each with a 95% interval (fit joined with a bootstrap over runs; docs/fits.md). Without a file "
                       "no closure line is drawn and `theory_source` says so.", ""]
+        elif fig == "noise":
+            lines += ["**Measurements.** mu at the smallest I against V = 0 in standard errors; Delta_mu_hyst per "
+                      "curve (resolved at 3 sigma or not, and what would resolve it); the crossover I_dagger where "
+                      "R(I, V) = 2 R(I, 0) (R(I, 0) interpolated in log-log at the forced point's measured I; errors by "
+                      "Monte Carlo over the points' errors), and log I_dagger = c0 + a log V + b log Delta fitted on every "
+                      "Monte Carlo draw, against Eq. 13's a = 2 + theta_s, b = -7/4 - theta_s (a + b = 1/4 at fixed "
+                      "V/Delta) and a = 2/gamma from the unforced R(I) ~ (I/Delta^(1/4))^gamma; with a second restitution, "
+                      "the ratio of I_dagger against Q^(-1/2). docs/hysteresis.md, \"mu(I) under external noise\".", "",
+                      "**Theory lines.** `gouge theory noise` (Eq. 13 with the closure) at each measured V and Delta, "
+                      "with `--params` the parameter file of the `noise_ref` sweep's `gouge report` (the unforced points) "
+                      "and `--C-ext` the measured (R(I,V) - R(I,0))/(V/Delta)^2 where the forcing dominates; the same "
+                      "I_dagger definition is applied to the theory's R_tot, and Eq. 13's own I_dagger (chi_c = 0) is "
+                      "given beside it.", ""]
         lines += ["## Cost", "", "| preset | points | estimated core-hours | measured CPU core-hours (points found) |",
                   "| --- | --- | --- | --- |"]
         for pname, c in cost.get(fig, {}).items():
@@ -103,7 +122,7 @@ def main():
         with open(os.path.join(d, "README.md"), "w") as f:
             f.write("\n".join(lines) + "\n")
     cache.save()
-    print(f"wrote {len(catalogue.FIGURES)} READMEs")
+    print(f"wrote {len(a.figures) if a.figures else len(catalogue.FIGURES)} READMEs")
 
 
 if __name__ == "__main__":

@@ -218,6 +218,9 @@ def estimate(point: Point, rates: dict) -> dict:
     steps = steps_shear + steps_prep
     ps = steps * n
     rate = _interp_log(rates["particle_steps_per_second"], n)
+    # forcing.mode = "bulk" draws 2N normal numbers per step on one thread (rates.yaml)
+    mode = s.get("forcing", {}).get("mode", "none")
+    rate /= float((rates.get("forcing_cost_factor") or {}).get(mode, 1.0))
     seconds = ps / rate
     return dict(steps=steps, particle_steps=ps, seconds=seconds, n=n,
                 mem_mb=int(rates["memory_mb"]["base"] + rates["memory_mb"]["per_1000_disks"] * n / 1000))

@@ -62,6 +62,44 @@ sweeps:
         - {particles.n: 398, run.strain_measure: 4.0}
         - {particles.n: 1000, run.strain_measure: 4.0}
         - {particles.n: 1995, run.strain_measure: 3.0}
+  noise_ref:                             # V = 0 of the noise figure; its gouge report calibrates the theory
+    - particles.n: [398]
+      contact.delta: [1.0e-3, 1.0e-4]
+      particles.seed: [1, 2]
+      zip: &noise_I
+        - {drive.inertial_number: 1.0e-4, run.strain_measure: 4.0}
+        - {drive.inertial_number: 3.0e-4, run.strain_measure: 6.0}
+        - {drive.inertial_number: 1.0e-3, run.strain_measure: 8.0}
+        - {drive.inertial_number: 3.0e-3, run.strain_measure: 8.0}
+        - {drive.inertial_number: 1.0e-2, run.strain_measure: 8.0}
+        - {drive.inertial_number: 3.0e-2, run.strain_measure: 8.0}
+        - {drive.inertial_number: 1.0e-1, run.strain_measure: 8.0}
+  noise:                                 # the noise figure (not in the paper): N = 398, V/Delta = 0.01-1
+    - particles.n: [398]
+      contact.delta: [1.0e-3]
+      forcing.mode: [bulk]
+      forcing.V: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3]
+      particles.seed: [1, 2]
+      zip: *noise_I
+    - particles.n: [398]
+      contact.delta: [1.0e-4]
+      forcing.mode: [bulk]
+      forcing.V: [1.0e-6, 3.0e-6, 1.0e-5, 3.0e-5, 1.0e-4]
+      particles.seed: [1, 2]
+      zip: *noise_I
+  noise_Q:                               # restitution 0.2 and 0.9 (Q / 2.1 and x 6.4) at V/Delta = 0.1 and 0.3
+    - particles.n: [398]
+      contact.delta: [1.0e-3]
+      contact.restitution: [0.2, 0.9]
+      particles.seed: [1, 2]
+      zip: *noise_I
+    - particles.n: [398]
+      contact.delta: [1.0e-3]
+      contact.restitution: [0.2, 0.9]
+      forcing.mode: [bulk]
+      forcing.V: [1.0e-4, 3.0e-4]
+      particles.seed: [1, 2]
+      zip: *noise_I
   snapshot:                              # the snapshot figure (not in the paper)
     - particles.n: [1000]
       contact.delta: [1.0e-4]
@@ -90,3 +128,4 @@ figures:
   figA4a: {sweeps: [chi_N], reports: [chi_N]}
   figA4b: {sweeps: [chi_N], reports: [chi_N]}
   snapshot: {sweeps: [snapshot]}
+  noise: {sweeps: [noise, noise_ref, noise_Q], reports: [noise_ref], calibrate: noise_ref}

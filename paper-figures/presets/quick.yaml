@@ -41,6 +41,82 @@ sweeps:
     - particles.n: [32, 64, 128, 256]       # five I per N: the Eq. A.1 fit has 4 parameters
       contact.delta: [1.0e-3]
       drive.inertial_number: [3.0e-2, 1.0e-2, 3.0e-3, 1.0e-3, 3.0e-4]
+  noise:                                 # the noise figure (not in the paper): mu(I) under bulk forcing
+    # V/Delta = 0.03-1 at Delta = 1e-3, 0.1-1 at 1e-4 (V = 3e-5 and 1e-4 at both: fixed V and fixed
+    # V/Delta both tested); V = 0 is the unforced run (the noise_ref sweep's points). The smallest I
+    # of each Delta only where it is needed: mu(I -> 0) at V/Delta = 0.1 (Delta = 1e-3), and the
+    # bracket of I_dagger from below (I_dagger ~ 4e-3 at V/Delta = 0.1, Delta = 1e-4).
+    - particles.n: [128]
+      contact.delta: [1.0e-3]
+      forcing.mode: [bulk]
+      forcing.V: [1.0e-4]
+      particles.seed: [1, 2]
+      zip: &noise_I3
+        - {drive.inertial_number: 3.0e-4, run.strain_measure: 3.0}
+        - {drive.inertial_number: 1.0e-3, run.strain_measure: 3.0}
+        - {drive.inertial_number: 3.0e-3, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 3.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-1, run.strain_measure: 4.0}
+    - particles.n: [128]
+      contact.delta: [1.0e-3]
+      forcing.mode: [bulk]
+      forcing.V: [3.0e-5, 3.0e-4, 1.0e-3]   # V/Delta = 1 at I = 3e-4: the bulk did not flow (seed 2), left out
+      particles.seed: [1, 2]
+      zip:
+        - {drive.inertial_number: 1.0e-3, run.strain_measure: 3.0}
+        - {drive.inertial_number: 3.0e-3, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 3.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-1, run.strain_measure: 4.0}
+    - particles.n: [128]
+      contact.delta: [1.0e-4]
+      forcing.mode: [bulk]
+      forcing.V: [1.0e-5]
+      particles.seed: [1, 2]
+      zip: &noise_I4
+        - {drive.inertial_number: 1.0e-3, run.strain_measure: 2.0}
+        - {drive.inertial_number: 3.0e-3, run.strain_measure: 3.0}
+        - {drive.inertial_number: 1.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 3.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-1, run.strain_measure: 4.0}
+    - particles.n: [128]
+      contact.delta: [1.0e-4]
+      forcing.mode: [bulk]
+      forcing.V: [3.0e-5, 1.0e-4]
+      particles.seed: [1, 2]
+      zip:
+        - {drive.inertial_number: 3.0e-3, run.strain_measure: 3.0}
+        - {drive.inertial_number: 1.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 3.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-1, run.strain_measure: 4.0}
+  noise_ref:                             # V = 0 of the noise figure; its gouge report calibrates the theory
+    - particles.n: [128]
+      contact.delta: [1.0e-3]
+      particles.seed: [1, 2]
+      zip: *noise_I3
+    - particles.n: [128]
+      contact.delta: [1.0e-4]
+      particles.seed: [1, 2]
+      zip: *noise_I4
+  noise_Q:                               # one more restitution (changes Q) at V/Delta = 0.1, Delta = 1e-3
+    - particles.n: [128]
+      contact.delta: [1.0e-3]
+      contact.restitution: [0.9]
+      particles.seed: [1, 2]
+      zip: &noise_IQ
+        - {drive.inertial_number: 1.0e-3, run.strain_measure: 3.0}
+        - {drive.inertial_number: 3.0e-3, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 3.0e-2, run.strain_measure: 4.0}
+        - {drive.inertial_number: 1.0e-1, run.strain_measure: 4.0}
+    - particles.n: [128]
+      contact.delta: [1.0e-3]
+      contact.restitution: [0.9]
+      forcing.mode: [bulk]
+      forcing.V: [1.0e-4]
+      particles.seed: [1, 2]
+      zip: *noise_IQ
   snapshot:                              # the snapshot figure (not in the paper)
     - particles.n: [256]
       contact.delta: [1.0e-3]
@@ -68,3 +144,4 @@ figures:
   figA4a: {sweeps: [chi_N], reports: [chi_N]}
   figA4b: {sweeps: [chi_N], reports: [chi_N]}
   snapshot: {sweeps: [snapshot]}
+  noise: {sweeps: [noise, noise_ref, noise_Q], reports: [noise_ref], calibrate: noise_ref}

@@ -29,6 +29,16 @@ sweeps:
     - contact.delta: [1.0e-3]
       drive.inertial_number: [1.0e-2]
       snapshot.count: [2]
+  noise:                                 # the noise figure (not in the paper): V/Delta = 0.3, 1
+    - particles.n: [32]
+      contact.delta: [1.0e-2]
+      forcing.mode: [bulk]
+      forcing.V: [3.0e-3, 1.0e-2]
+      drive.inertial_number: [1.0e-1, 3.0e-2, 1.0e-2]
+  noise_ref:                             # V = 0 of the noise figure
+    - particles.n: [32]
+      contact.delta: [1.0e-2]
+      drive.inertial_number: [1.0e-1, 3.0e-2, 1.0e-2]
 figures:
   fig1b: {sweeps: [chi]}
   fig1c: {sweeps: [chi_N]}
@@ -48,3 +58,4 @@ figures:
   figA4a: {sweeps: [chi_N], reports: [chi_N]}
   figA4b: {sweeps: [chi_N], reports: [chi_N]}
   snapshot: {sweeps: [snapshot]}
+  noise: {sweeps: [noise, noise_ref], reports: [noise_ref], calibrate: noise_ref}

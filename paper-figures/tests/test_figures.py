@@ -87,7 +87,7 @@ def theory(gouge, out):
 
 
 SIMULATION = ["fig1b", "fig1c", "fig2a", "fig2b", "fig4a", "fig4b", "fig5a", "fig5b", "fig6a",
-              "figA1a", "figA1b", "figA2a", "figA2b", "figA3a", "figA3b", "figA4a", "figA4b", "snapshot"]
+              "figA1a", "figA1b", "figA2a", "figA2b", "figA3a", "figA3b", "figA4a", "figA4b", "snapshot", "noise"]
 
 
 def tiny(gouge, out):
@@ -127,6 +127,21 @@ def tiny(gouge, out):
           "snapshot: chi and Z from both dumped contact files equal the run's samples")
     check(all(c["n_free_free"] > 0 and c["Z_snapshot"] == c["Z_series"] for c in j["data"]["checks"]),
           "snapshot: each dump has free-free contacts and the run's Z")
+    j = load(out, "tiny", "noise")
+    rows = j["data"]["mu_lowest_I"]
+    check(sorted(r["V"] for r in rows) == [0.0, 3e-3, 1e-2], "noise: mu at the smallest I for V = 0 and both forced V")
+    check(all("shift" in r and r["shift_error"] > 0 for r in rows if r["V"] > 0),
+          "noise: each forced curve's mu shift against V = 0 with an error")
+    check(len(j["hysteresis"]) == 3 and all(h.get("error", 0) > 0 for h in j["hysteresis"].values()),
+          "noise: Delta_mu_hyst with an error per curve")
+    check([p["V"] for p in j["data"]["I_dagger"]] == [3e-3, 1e-2]
+          and all(p["kind"] in ("in", "below", "above") for p in j["data"]["I_dagger"]),
+          "noise: I_dagger (R(I,V) = 2 R(I,0)) located or bounded per forced curve")
+    check(sorted(j["theory"]) == ["Delta=0.01,V=0", "Delta=0.01,V=0.003", "Delta=0.01,V=0.01"]
+          and all(len(t["R_tot"]) > 10 for t in j["theory"].values()), "noise: a gouge theory noise curve per V")
+    check(any("theory noise" in c for c in j["theory_commands"]), "noise: the theory lines come from gouge theory noise")
+    forced = [t for k, t in j["theory"].items() if not k.endswith("V=0")]
+    check(all(t["I_dagger_eq13_chi_c_0"] > 0 for t in forced), "noise: Eq. 13's I_dagger from gouge theory per forced V")
     # Finished points are never recomputed: a second make has nothing to do.
     r = make(gouge, out, "fig2b", "--preset", "tiny", "--cores", "2", "--dry-run", capture=True)
     check("Nothing to be done" in r.stdout + r.stderr, "second make: nothing to be done")
