@@ -33,9 +33,12 @@ t_c_reference:               # /info/t_c of the runs above (bidisperse, e = 0.5,
   delta: 1.0e-3
   size_ratio: 1.4
 forcing_cost_factor:         # forcing.mode -> CPU time over the unforced run's (the same steps)
-  bulk: 1.9                  # quick noise figure: median cpu_time/estimate of its 34 forced points (> 5 CPU-s)
-                             # 1.87x that of its 10 unforced ones (0.66 and 0.70: the N = 128 rate above is low
-                             # for these runs by ~1/3, forced and unforced alike)
+  bulk: 1.4                  # whole runs, N = 128, Delta = 1e-3, I = 3e-3, strain 0.5 + 1, V = 1e-4 against
+                             # unforced: CPU 2.42 s against 1.75 s, ratio 1.36 (1.29-1.43 over 8 alternated pairs),
+                             # with the forcing's ziggurat sampler (docs/dem.md). Before it (std::normal_distribution)
+                             # the quick noise figure's 34 forced points (> 5 CPU-s) took 1.87x the cpu_time/estimate
+                             # of its 10 unforced ones (0.66 and 0.70: the N = 128 rate above is low for these runs
+                             # by ~1/3, forced and unforced alike)
 memory_mb:                   # peak RSS was 18 MB for N <= 1000; generous
   base: 256
   per_1000_disks: 64
