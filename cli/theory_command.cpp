@@ -489,6 +489,10 @@ void check_law_flags(const Grid& g, const LawArgs& a) {
   }
   if (const std::string flag = g.given_flag("I1"); !flag.empty() && !a.saturating)
     throw ConfigError(flag, "is used only with --saturating");
+  // Eq. A.1 is an empirical form whose a1..a4 are fitted to runs of either law: no law enters it
+  if (a.chi == "fit" && g.law_option_->count() > 0)
+    throw ConfigError("--law", "is not used by --chi fit (Eq. A.1 has no contact law; --law is used by --chi closure, "
+                               "finite-size and noise)");
 }
 
 th::FrictionLaw make_law(const Grid& g, const LawArgs& a, const th::SolverOptions& opts) {

@@ -118,3 +118,38 @@ TEST_CASE("theory CLI: a bad parameter file is exit 2 naming --params and the ke
   CHECK(run("theory closure --params /nonexistent/p.toml").status != 0);
   std::filesystem::remove(path);
 }
+
+TEST_CASE("theory CLI: --law with --chi fit is refused, naming --law and the models that use it", "[system]") {
+  const auto out = gouge::testing::temp_path("gouge_cli_law_fit.csv");
+  std::filesystem::remove(out);
+  for (const char* sub : {"mu", "mu --summary", "loop --summary --rate 1e-3"})
+    for (const char* law : {"hertz", "linear"}) {  // typed at all: Eq. A.1 takes no law
+      INFO(sub << " --law " << law);
+      const Run r = run(std::string("theory ") + sub + " --chi fit --law " + law + " --out " + out.string());
+      CHECK(r.status == 2);
+      CHECK_THAT(r.out, Catch::Contains("--law: is not used by --chi fit") &&
+                            Catch::Contains("--chi closure, finite-size and noise"));
+      CHECK_FALSE(std::filesystem::exists(out));
+    }
+  // The models that take the law use it: Hertz chi differs from linear chi at the same point.
+  for (const char* model : {"closure", "finite-size", "noise"}) {
+    INFO(model);
+    const Run lin = run(std::string("theory mu --I 1e-3 --chi ") + model + " --law linear");
+    const Run hz = run(std::string("theory mu --I 1e-3 --chi ") + model + " --law hertz");
+    REQUIRE(lin.status == 0);
+    REQUIRE(hz.status == 0);
+    CHECK(cell(lin.out, "chi") != cell(hz.out, "chi"));
+  }
+  // A Hertz family's parameter file says law = "hertz" in its provenance: --chi fit reads its
+  // a1..a4 and leaves the law unused, as it leaves any other key of the file it does not take.
+  namespace tio = gouge::theory::io;
+  tio::ParamsFile f;
+  f.set("a3", {0.45});
+  f.provenance["law"] = "hertz";
+  const auto path = std::filesystem::temp_directory_path() / "gouge_cli_params_hertz_fit.toml";
+  tio::write_params_file(path, f);
+  const Run r = run("theory mu --I 1e-3 --chi fit --params " + path.string());
+  REQUIRE(r.status == 0);
+  CHECK(cell(r.out, "a3") == 0.45);
+  std::filesystem::remove(path);
+}
