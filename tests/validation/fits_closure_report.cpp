@@ -118,3 +118,49 @@ TEST_CASE("the report calibrates planted closure prefactors and writes them to a
   const std::string summary = text.substr(0, text.find("## Families"));
   CHECK_THAT(summary, Catch::Contains(fmt::format("{:+.2f} decades from the paper's ~10²", *c.log10_C0_over_paper)));
 }
+
+// The closure section's fixed sentences (Eq. 8's exponent, the P(x) check, Eq. 7's δf) follow
+// the families' contact.law: the linear text when no family is Hertz, the Hertz one when all
+// are, both named when a sweep has both; the summary line names each family's own check.
+TEST_CASE("the report's closure sentences follow each family's contact law", "[validation]") {
+  using gouge::theory::ContactLaw;
+  auto report_md = [](const std::vector<ContactLaw>& laws) {
+    Report rep;
+    rep.sweep_dir = "planted";
+    for (std::size_t k = 0; k < laws.size(); ++k) {
+      ClosureCalibrationRow c;
+      c.family = fmt::format("family{}", k);
+      c.law = laws[k];
+      c.chi = ChiCalibration{};
+      c.C_chi_pdf = PdfChiPrefactor{};
+      rep.calibrations.push_back(c);
+    }
+    const planted::TempDir out("gouge_fits_report_laws");
+    PlotOptions po;
+    po.enabled = false;
+    write_report(rep, out.path(), po);
+    std::ifstream md(out.path() / "report.md");
+    return std::string((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  };
+  using Catch::Contains;
+  const std::string lin = report_md({ContactLaw::linear});
+  CHECK_THAT(lin, Contains("χ = χ_c + ½ C_χ R^{(1+θ_s)/2} (Eq. 8, χ_c fitted with C_χ)") &&
+                      Contains("in Eq. 7 gives C_χ = A_P/(1+θ_s). ") && Contains("| A_P/(1+θ_s) [95%] |") &&
+                      Contains("(δf = R^{1/2}, Eq. 6; ± from R's error)") && Contains("against A_P/(1+θ_s) = "));
+  CHECK_THAT(lin, !Contains("3(1+θ_s)/5") && !Contains("(5R/4)") && !Contains("(5/4)^ν"));
+
+  const std::string hz = report_md({ContactLaw::hertz});
+  CHECK_THAT(hz, Contains("χ = χ_c + ½ C_χ R^{3(1+θ_s)/5} (Eq. 8 with Hertz contacts") &&
+                     Contains("gives C_χ = A_P (5/4)^ν/(1+θ_s), ν = 3(1+θ_s)/5") && Contains("| A_P (5/4)^ν/(1+θ_s) [95%] |") &&
+                     Contains("(δf = (5R/4)^{3/5}, Hertz contacts; ± from R's error)") &&
+                     Contains("against A_P (5/4)^ν/(1+θ_s) = "));
+  CHECK_THAT(hz, !Contains("R^{(1+θ_s)/2}") && !Contains("R^{1/2}") && !Contains("A_P/(1+θ_s)"));
+
+  const std::string both = report_md({ContactLaw::linear, ContactLaw::hertz});
+  CHECK_THAT(both, Contains("R^ν (Eq. 8, ν = (1+θ_s)/2 in linear families and 3(1+θ_s)/5 in Hertz ones") &&
+                       Contains("C_χ = A_P/(1+θ_s) in linear families and A_P (5/4)^ν/(1+θ_s) in Hertz ones") &&
+                       Contains("| C_χ from P(x) [95%] |") &&
+                       Contains("δf = R^{1/2}, Eq. 6, in linear families and (5R/4)^{3/5} in Hertz ones") &&
+                       Contains("- family0: C_χ = 0 against A_P/(1+θ_s) = 0") &&
+                       Contains("- family1: C_χ = 0 against A_P (5/4)^ν/(1+θ_s) = 0"));
+}
