@@ -94,6 +94,15 @@ Options solver_options() {
           {"max_iter", py::int_(solver_defaults.max_iter), "root-finder iterations before giving up"}};
 }
 
+// The contact law of the noise force (theory/exponents.hpp, docs/theory.md "Hertzian contacts"),
+// as `--law`: an option of every solver whose chi comes from the closure's parameters.
+Option law_option() {
+  return {"law", py::str("linear"),
+          "contact law of the noise force: 'linear' (delta_f = R^(1/2), Eq. 6) or 'hertz' (delta_f =\n"
+          "        (5R/4)^(3/5), chi - chi_c = C_chi/2 R^(3(1+theta_s)/5)); a parameter file's law (its\n"
+          "        provenance, as `gouge report` writes it for a Hertz family) when not given"};
+}
+
 // Reads positional and keyword arguments against the spec and the options (every solver
 // also takes `params`); unknown keywords raise ConfigError naming them.
 struct Arguments {
@@ -204,6 +213,9 @@ Arguments parse(const std::string& fn, const Spec& spec, Options opts, const py:
   for (const auto& o : opts) {
     auto it = given.find(o.name);
     a.options[o.name] = it != given.end() ? it->second : o.value;
+    // a parameter file calibrated on Hertz runs says so; the keyword wins (as --law)
+    if (const auto law = file.provenance.find("law"); o.name == "law" && it == given.end() && law != file.provenance.end())
+      a.options[o.name] = py::str(law->second);
   }
   return a;
 }
@@ -231,14 +243,17 @@ void require_converged(bool converged, const What& what, double residual) {
 
 double flag(bool b) { return b ? 1.0 : 0.0; }
 
-// Where Delta and the closure parameters sit in a point's inputs.
+// Where Delta and the closure parameters sit in a point's inputs, and the contact law.
 struct ClosureSlots {
   std::size_t Delta, Q, theta_s, chi_c, C_R, C_L, C_chi;
+  th::ContactLaw law;
   explicit ClosureSlots(const Arguments& a)
       : Delta(a.slot("Delta")), Q(a.slot("Q")), theta_s(a.slot("theta_s")), chi_c(a.slot("chi_c")),
-        C_R(a.slot("C_R")), C_L(a.slot("C_L")), C_chi(a.slot("C_chi")) {}
+        C_R(a.slot("C_R")), C_L(a.slot("C_L")), C_chi(a.slot("C_chi")),
+        law(th::parse_contact_law("law", a.text("law").c_str())) {}
   th::ClosureParams at(const double* v) const {
     th::ClosureParams p;
+    p.law = law;
     p.Delta = v[Delta];
     p.Q = v[Q];
     p.theta_s = v[theta_s];
@@ -286,6 +301,7 @@ using TS = th::TabulatedClosureSolution;
 py::dict closure(const py::args& args, const py::kwargs& kwargs) {
   Options opts = solver_options();
   opts.push_back({"pdf", py::none(), "P(x) for Eq. 7 instead of Eq. 8's power law"});
+  opts.push_back(law_option());
   const Arguments a = parse("closure", closure_full(), opts, args, kwargs);
   const th::SolverOptions o = a.solver();
   const ClosureSlots cs(a);
@@ -388,7 +404,7 @@ struct NoisePoint {
 };
 
 py::dict noise(const py::args& args, const py::kwargs& kwargs) {
-  const Arguments a = parse("noise", noise_spec(), solver_options(), args, kwargs);
+  const Arguments a = parse("noise", noise_spec(), solver_options() + Options{law_option()}, args, kwargs);
   const th::SolverOptions o = a.solver();
   const ClosureSlots cs(a);
   const std::size_t iV = a.slot("V"), iC = a.slot("C_ext");
@@ -430,7 +446,7 @@ const Spec& yield_spec() {
 using YT = th::YieldThreshold;
 
 py::dict yield_threshold(const py::args& args, const py::kwargs& kwargs) {
-  const Arguments a = parse("yield_threshold", yield_spec(), {}, args, kwargs);
+  const Arguments a = parse("yield_threshold", yield_spec(), {law_option()}, args, kwargs);
   const ClosureSlots cs(a);
   const std::size_t iC = a.slot("C_ext"), imu = a.slot("mu_c"), ib = a.slot("b");
   static const std::vector<Column<YT>> cols{
@@ -469,7 +485,8 @@ Options law_options() {
   return Options{{"chi", py::str("closure"),
                "chi model: 'closure' (Eqs. 4, 5, 8), 'finite-size' (Eq. A.2), 'noise' (Eq. 13), 'fit' (Eq. A.1)"},
               {"g", py::str("linear"), "weakening g(chi): 'linear' 1 - b chi, 'exponential' exp(-b chi)"},
-                 {"saturating", py::bool_(false), "rate term c1 I1/(1 + I1/I) instead of c1 I"}} +
+                 {"saturating", py::bool_(false), "rate term c1 I1/(1 + I1/I) instead of c1 I"},
+                 law_option()} +
          solver_options();
 }
 
@@ -509,6 +526,10 @@ struct Law {
         throw ConfigError(p, fmt::format("is not used by chi='{}' (it takes {})", chi, takes));
       }
     if (a.given.count("I1") && !saturating) throw ConfigError("I1", "is used only with saturating=True");
+    // Eq. A.1 is an empirical form whose a1..a4 are fitted to runs of either law: no law enters it
+    if (chi == "fit" && a.given.count("law"))
+      throw ConfigError("law", "is not used by chi='fit' (Eq. A.1 has no contact law; law is used by chi='closure', "
+                               "'finite-size' and 'noise')");
   }
 
   // As the CLI's make_law (cli/theory_command.cpp).
@@ -521,7 +542,7 @@ struct Law {
     if (chi == "closure") {
       model = th::ClosureChi{cp};
     } else if (chi == "finite-size") {
-      model = th::FiniteSizeChi{{cp.Delta, cp.Q, cp.theta_s, cp.chi_c, v[C]}};
+      model = th::FiniteSizeChi{{cp.Delta, cp.Q, cp.theta_s, cp.chi_c, v[C], cp.law}};
     } else if (chi == "noise") {
       model = th::NoiseChi{{cp, v[V], v[C_ext]}};
     } else {
@@ -904,7 +925,7 @@ void bind_theory(py::module_& outer) {
             "{'edges', 'density', 'below_mass'}), Eq. 8 is replaced by Eq. 7 on the tabulated P(x),\n"
             "chi - chi_c = 1/2 int_0^delta_f P(x) dx, as `gouge theory closure --pdf RUN.h5`; theta_s and\n"
             "C_chi are then not used. Dimensionless (D = rho = p = 1, so I = gammadot, Delta = 1/k_n).",
-            closure_full(), solver + Options{{"pdf", py::none(), "P(x) for Eq. 7 (see above), or None"}},
+            closure_full(), solver + Options{{"pdf", py::none(), "P(x) for Eq. 7 (see above), or None"}, law_option()},
             "dict of arrays: s, chi, chi_above_1 (bool: chi > 1 is no fraction), L_T, R, delta_f,\n"
             "    residual (|ln lhs - ln rhs| of Eq. 8), iterations; with pdf also delta_f_below_table\n"
             "    (bool: C(delta_f) from the power-law extension below the first edge)")
@@ -925,7 +946,7 @@ void bind_theory(py::module_& outer) {
             "Eq. 8 with R_tot; I_dagger ~ V^(2+theta_s) Delta^(-7/4-theta_s) Q^(-1/2) is the crossover where\n"
             "the noiseless R equals R_ext (defined for chi_c = 0, else 0 with I_dagger_defined False).\n"
             "As `gouge theory noise`. Dimensionless.",
-            noise_spec(), solver,
+            noise_spec(), solver + Options{law_option()},
             "dict of arrays: s, R_tot, R, R_ext, chi, chi_above_1, L_T, delta_f, I_dagger_defined,\n"
             "    I_dagger, residual, iterations")
             .c_str());
@@ -933,7 +954,7 @@ void bind_theory(py::module_& outer) {
         doc("Noise amplitude V that makes a static packing at mu = mu_c - delta_mu flow, for g = 1 - b chi\n"
             "(end of 'External noise'; with chi_c = 0, V = C Delta delta_mu^(1/(1+theta_s))). Closed form.\n"
             "As `gouge theory noise --yield`. Dimensionless.",
-            yield_spec(), {},
+            yield_spec(), {law_option()},
             "dict of arrays: flows_without_noise (bool: no noise needed, V_yield = 0), V_yield,\n"
             "    log10_V_yield, chi_yield")
             .c_str());

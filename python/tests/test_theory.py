@@ -206,6 +206,66 @@ def test_a_model_parameter_the_model_does_not_use_is_an_error():
     assert e.value.key == "I1"
 
 
+def test_hertz_law_matches_cli():
+    # Every solver that takes the closure's parameters takes law=, as the CLI's --law.
+    I = "1e-6:1e-1:6log"
+    cli = cli_table("closure", "--I", I, "--chi-c", "0.01", "--law", "hertz")
+    py = gouge.theory.closure(cli["I"], chi_c=0.01, law="hertz")
+    assert_columns(py, cli, ["s", "chi", "L_T", "R", "delta_f"])
+    linear = gouge.theory.closure(cli["I"], chi_c=0.01)
+    assert np.all(py["chi"] != linear["chi"])
+    np.testing.assert_array_equal(gouge.theory.closure(cli["I"], chi_c=0.01, law="linear")["chi"], linear["chi"])
+    cli = cli_table("noise", "--I", I, "--V", "1e-5", "--law", "hertz")
+    py = gouge.theory.noise(cli["I"], V=1e-5, law="hertz")
+    assert_columns(py, cli, ["R_tot", "chi", "L_T", "delta_f", "I_dagger"])
+    cli = cli_table("noise", "--yield", "--delta-mu", "1e-4:1e-2:5log", "--law", "hertz")
+    py = gouge.theory.yield_threshold(cli["delta_mu"], law="hertz")
+    assert_columns(py, cli, ["V_yield", "chi_yield"])
+    for model, kw in [("closure", {}), ("finite-size", {"chi_c": 0.01}), ("noise", {"V": 1e-5})]:
+        extra = [a for k, v in kw.items() for a in ("--" + k.replace("_", "-"), str(v))]
+        cli = cli_table("mu", "--I", I, "--chi", model, "--law", "hertz", *extra)
+        py = gouge.theory.mu(cli["I"], chi=model, law="hertz", **kw)
+        assert_columns(py, cli, ["chi", "mu"])
+        assert np.all(py["chi"] != gouge.theory.mu(cli["I"], chi=model, **kw)["chi"]), model
+    cli = cli_table("mu", "--summary", "--law", "hertz")
+    assert_columns(gouge.theory.flow_curve(law="hertz"), cli, ["mu_static", "mu_star", "I_star"])
+    cli = cli_table("loop", "--summary", "--rate", "1e-3", "--law", "hertz")
+    assert_columns(gouge.theory.loop_summary(rate=1e-3, law="hertz"), cli, LOOP_SUMMARY_REAL)
+
+
+def test_law_from_a_hertz_parameter_file(tmp_path):
+    # gouge report writes law = "hertz" into a Hertz family's provenance: params= uses it, as
+    # --params does, and law= wins over it.
+    p = tmp_path / "hertz.toml"
+    gouge.theory.write_params(p, {"C_R": 3.2}, {"law": "hertz"})
+    cli = cli_table("closure", "--I", "1e-5:1e-1:5log", "--params", p)
+    py = gouge.theory.closure(cli["I"], params=p)
+    assert_columns(py, cli, ["chi", "R", "delta_f"])
+    np.testing.assert_array_equal(py["chi"], gouge.theory.closure(cli["I"], C_R=3.2, law="hertz")["chi"])
+    np.testing.assert_array_equal(gouge.theory.closure(cli["I"], params=p, law="linear")["chi"],
+                                  gouge.theory.closure(cli["I"], C_R=3.2)["chi"])
+    gouge.theory.mu(1e-3, chi="fit", params=p)  # the file's law is not typed: Eq. A.1 leaves it unused
+
+
+def test_bad_law_values_are_errors():
+    for fn in (gouge.theory.closure, gouge.theory.noise, gouge.theory.yield_threshold, gouge.theory.mu):
+        with pytest.raises(ValueError, match="law = hooke is out of range: allowed linear or hertz") as e:
+            fn(1e-3, law="hooke")
+        assert isinstance(e.value, gouge.ConfigError) and e.value.key == "law"
+    with pytest.raises(gouge.ConfigError) as e:
+        gouge.theory.closure(1e-3, law=None)
+    assert e.value.key == "law"
+    # Eq. A.1 takes no law: given with chi='fit' it is an error, as --law with --chi fit is
+    for call in (lambda: gouge.theory.mu(1e-3, chi="fit", law="hertz"),
+                 lambda: gouge.theory.flow_curve(chi="fit", law="linear"),
+                 lambda: gouge.theory.loop_summary(chi="fit", law="hertz")):
+        with pytest.raises(gouge.ConfigError, match="law: is not used by chi='fit'") as e:
+            call()
+        assert e.value.key == "law"
+    status, _, err = gouge_cli("theory", "mu", "--chi", "fit", "--law", "hertz", check=False)
+    assert status == 2 and "--law: is not used by --chi fit" in err
+
+
 def test_a_million_points_in_one_call():
     I = np.logspace(-6, -1, 10**6)
     r = gouge.theory.closure(I, Delta=1e-4)
