@@ -76,7 +76,6 @@ struct Vibrated : Base {
     static_cast<Base&>(v) = Base::for_scene(sc, s, p);
     v.vibration.amplitude = sc.forcing.amplitude;
     v.vibration.omega = sc.forcing.omega;
-    v.vibration.y0 = p.wall_bottom_y;
     return v;
   }
 
@@ -85,6 +84,8 @@ struct Vibrated : Base {
   void set_bottom_vy(RunState& s, double v) const {
     for (int a = bottom_begin(s); a < bottom_end(s); ++a) s.vy[a] = v;
   }
+  // The vibration's state is set here, when it starts, from the base drive's (which a resumed
+  // run has read back from its checkpoint, the vibration's bytes with it).
   void start(RunState& s) {
     vibration.on = true;
     vibration.steps = 0;
