@@ -24,29 +24,38 @@ double log_slope(double s, double Delta, double h, Q q) {
   const double I = s * std::pow(Delta, 0.25);
   return (std::log(q(I * std::exp(h))) - std::log(q(I * std::exp(-h)))) / (2.0 * h);
 }
+
+// The closure's χ, L_T, R, δf at χ_c = 0 have the power laws of Eqs. 9–12 in s: their
+// log-derivatives are α, −α, γ, β. h = 1e-3: the power law is exact, so only round-off
+// ~ 1e-15·|ln q|/h ~ 1e-11 remains.
+void check_power_laws(const ClosureParams& p, const Exponents& e) {
+  const SolverOptions tight{1e-14, 200};
+  const double h = 1e-3;
+  for (double s : svals) {
+    INFO("theta_s = " << p.theta_s << ", s = " << s);
+    CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).chi; }), WithinAbs(e.alpha, 1e-8));
+    CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).L_T; }), WithinAbs(-e.alpha, 1e-8));
+    CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).R; }), WithinAbs(e.gamma, 1e-8));
+    CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).delta_f; }), WithinAbs(e.beta, 1e-8));
+  }
+}
+
+// The parameters of the power-law checks, at θ_s and the contact law.
+ClosureParams power_law_params(double th, ContactLaw law) {
+  ClosureParams p;
+  p.law = law;
+  p.theta_s = th;
+  p.Delta = 1e-4;
+  p.Q = 30.0;
+  p.C_R = 2.0;
+  p.C_L = 0.7;
+  p.C_chi = 1.5;
+  return p;
+}
 }  // namespace
 
 TEST_CASE("closure, chi_c = 0: exponents alpha, -alpha, gamma, beta from log-derivatives", "[validation]") {
-  const SolverOptions tight{1e-14, 200};
-  for (double th : thetas) {
-    const Exponents e = exponents(th);
-    ClosureParams p;
-    p.theta_s = th;
-    p.Delta = 1e-4;
-    p.Q = 30.0;
-    p.C_R = 2.0;
-    p.C_L = 0.7;
-    p.C_chi = 1.5;
-    for (double s : svals) {
-      INFO("theta_s = " << th << ", s = " << s);
-      // h = 1e-3: the power law is exact, so only round-off ~ 1e-15·|ln q|/h ~ 1e-11 remains.
-      const double h = 1e-3;
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).chi; }), WithinAbs(e.alpha, 1e-8));
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).L_T; }), WithinAbs(-e.alpha, 1e-8));
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).R; }), WithinAbs(e.gamma, 1e-8));
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).delta_f; }), WithinAbs(e.beta, 1e-8));
-    }
-  }
+  for (double th : thetas) check_power_laws(power_law_params(th, ContactLaw::linear), exponents(th));
 }
 
 TEST_CASE("closure, chi_c = 0: amplitudes of Eqs. 9-12 with prefactors", "[validation]") {
@@ -204,7 +213,6 @@ TEST_CASE("Eq. A.2 is the closure with C = (C_chi/2)^{2/(1+theta_s)} C_R C_L^2",
 // ---- Hertzian contacts (exponents.hpp): δf = (5R/4)^{3/5}, ν = 3(1+θ_s)/5 ------------------
 
 TEST_CASE("Hertz closure, chi_c = 0: log-derivatives are the Hertz exponents", "[validation]") {
-  const SolverOptions tight{1e-14, 200};
   for (double th : thetas) {
     const Exponents e = exponents(th, ContactLaw::hertz);
     // the closed forms: ν = 3(1+θ)/5, γ = 2/(1+2ν), α = 2ν/(1+2ν), β = (6/5)/(1+2ν)
@@ -213,22 +221,7 @@ TEST_CASE("Hertz closure, chi_c = 0: log-derivatives are the Hertz exponents", "
     CHECK_THAT(e.gamma, WithinRel(2 / d, 1e-15));
     CHECK_THAT(e.beta, WithinRel(1.2 / d, 1e-15));
     CHECK_THAT(sliding_exponent(th, ContactLaw::hertz) / sliding_exponent(th), WithinRel(1.2, 1e-15));
-    ClosureParams p;
-    p.law = ContactLaw::hertz;
-    p.theta_s = th;
-    p.Delta = 1e-4;
-    p.Q = 30.0;
-    p.C_R = 2.0;
-    p.C_L = 0.7;
-    p.C_chi = 1.5;
-    for (double s : svals) {
-      INFO("theta_s = " << th << ", s = " << s);
-      const double h = 1e-3;
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).chi; }), WithinAbs(e.alpha, 1e-8));
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).L_T; }), WithinAbs(-e.alpha, 1e-8));
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).R; }), WithinAbs(e.gamma, 1e-8));
-      CHECK_THAT(log_slope(s, p.Delta, h, [&](double I) { return solve_closure(I, p, tight).delta_f; }), WithinAbs(e.beta, 1e-8));
-    }
+    check_power_laws(power_law_params(th, ContactLaw::hertz), e);
   }
   // θ_s = −1/3: ν = 2/5, α = 4/9, γ = 10/9, β = 2/3 (linear: 1/3, 2/5, 6/5, 3/5)
   const Exponents h = exponents(-1.0 / 3.0, ContactLaw::hertz);
