@@ -9,6 +9,14 @@ Delta_mu_hyst = mu(I_min) - min_I mu(I).
 
     /usr/bin/python3 validation/hysteresis/loops.py --gouge build/cli/gouge --out runs/hysteresis --jobs 2
 
+`--study size` runs the size study instead: the same loop (mu_p = 0.3 and 0, Delta = 1e-3, rate 2e-4)
+at N = 128, 512 and 2048 (aspect 1: H grows as sqrt(N)), and the rate-controlled mu(I) at I = 1e-3 and 3e-3 for each N and mu_p; it prints the
+first- and second-cycle mu_start, mu_stop against N and the flowing mu(I -> 0).
+
+`--study noise` runs the loop of the first table (N = 128, mu_p = 0.3, Delta = 1e-3, rate 2e-4) under
+the random bulk forcing (forcing.mode = "bulk", tau_f = t_c, on from the start of the schedule) at
+V/Delta = 0, 0.1, 0.2, 0.3, 0.5, 0.7, 1: does vibration shrink the loop?
+
 Run files already in --out are reused (gouge shear skips an existing run file).
 """
 import argparse
@@ -46,9 +54,22 @@ LOOPS = [
 FLOW_I = [1e-3, 3e-3, 1e-2, 3e-2, 1e-1]
 FLOW_SEEDS = [1, 2]
 
+# --study size: (N, seeds) for the loops at mu_p = 0.3, and for mu_p = 0; the flowing mu(I) per N
+SIZE_FRICTIONAL = FRICTIONAL + rate(2e-4)
+SIZE_FRICTIONLESS = FRICTIONLESS + rate(2e-4)
+SIZES = [(128, [1, 2, 3, 4]), (512, [1, 2, 3, 4]), (2048, [1, 2, 3])]
+SIZES_FRICTIONLESS = [(128, [1, 2, 3, 4]), (512, [1, 2]), (2048, [1, 2])]
+SIZE_FLOW_I = [1e-3, 3e-3]
+# --study noise: V/Delta of the bulk forcing on the loop of the first table (Delta = 1e-3)
+NOISE_V_OVER_DELTA = [0.0, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
+NOISE_SEEDS = [1, 2, 3, 4]
+# the ramp down's lag grows as H^2 |d mu_app/dt| (docs/hysteresis.md): N = 512 with a 4x slower ramp down
+SIZE_SLOW_DOWN = [(512, [1, 2])]
+
 
 def tag(sets):
-    return "_".join(s.replace("stress.", "").replace("contact.", "").replace("drive.", "").replace("=", "") for s in sets)
+    return "_".join(s.replace("stress.", "").replace("contact.", "").replace("drive.", "").replace("=", "").replace('"', "")
+                    for s in sets)
 
 
 def run(gouge, out, sets, seed, scene=SCENE):
@@ -58,7 +79,9 @@ def run(gouge, out, sets, seed, scene=SCENE):
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
-        sys.exit(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
+        msg = f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}"
+        print(msg, file=sys.stderr, flush=True)  # at once: in a worker thread the exit waits for the tables
+        sys.exit(msg)
     return path
 
 
@@ -97,13 +120,90 @@ def fmt(m, e):
     return "—" if math.isnan(m) else (f"{m:.3f}" if math.isnan(e) else f"{m:.3f} ± {e:.3f}")
 
 
+def flow_sets(n, I, mu_p=0.3):
+    return [f"particles.n={n}", "contact.delta=1e-3", f"contact.mu_p={mu_p:g}", f"drive.inertial_number={I}",
+            "run.strain_transient=0.5", "run.strain_measure=2", "run.sample_every=0.01"]
+
+
+def loop_row(label, paths):
+    """One Markdown row of second- and first-cycle mu_start, mu_stop over the seeds' run files."""
+    st = [summary(p, "mu_start") for p in paths]
+    sp = [summary(p, "mu_stop") for p in paths]
+    dm = [summary(p, "delta_mu") for p in paths]
+    ms, es, ns = mean_sem(st)
+    mp, ep, _ = mean_sem(sp)
+    md, ed, _ = mean_sem(dm)
+    s1, e1, _ = mean_sem([event(p, 0, 0) for p in paths])
+    p1, q1, _ = mean_sem([event(p, 1, 0) for p in paths])
+    per = ", ".join(f"{x:.3f}/{y:.3f}" for x, y in zip(st, sp))
+    return (f"| {label} | {len(paths)} | {fmt(ms, es)} | {fmt(mp, ep)} | {fmt(md, ed)} | {len(paths) - ns} | "
+            f"{fmt(s1, e1)} | {fmt(p1, q1)} | {sum(runaway(p) for p in paths)} | {per} |")
+
+
+LOOP_HEADER = ("| case | seeds | second cycle: mu_start | mu_stop | Delta_mu | no start below mu_max | "
+               "first cycle: mu_start | mu_stop | runaway cycles | per seed, second cycle (mu_start / mu_stop) |\n"
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+
+
+def size_study(a):
+    flow_scene = os.path.join(HERE, "..", "..", "scenes", "default.toml")
+    cases = [(f"mu_p=0.3 N={n}", SIZE_FRICTIONAL + [f"particles.n={n}"], seeds) for n, seeds in SIZES]
+    cases += [(f"mu_p=0 N={n}", SIZE_FRICTIONLESS + [f"particles.n={n}"], seeds) for n, seeds in SIZES_FRICTIONLESS]
+    cases += [(f"mu_p=0.3 N={n} rate_down=5e-5", FRICTIONAL + ["stress.rate_up=0.0002", "stress.rate_down=5e-05",
+                                                              f"particles.n={n}"], seeds) for n, seeds in SIZE_SLOW_DOWN]
+    with cf.ThreadPoolExecutor(a.jobs) as ex:
+        # the largest runs first, so that the pool does not end on one long run
+        order = sorted(((label, sets, seed) for label, sets, seeds in cases for seed in seeds),
+                       key=lambda c: -int(c[1][-1].split("=")[1]))
+        loops = {(label, seed): ex.submit(run, a.gouge, a.out, sets, seed) for label, sets, seed in order}
+        flows = {(mu_p, n, I, seed): ex.submit(run, a.gouge, a.out, flow_sets(n, I, mu_p), seed, flow_scene)
+                 for mu_p, sizes in ((0.3, SIZES), (0.0, SIZES_FRICTIONLESS)) for n, _ in sizes
+                 for I in SIZE_FLOW_I for seed in FLOW_SEEDS}
+        print(LOOP_HEADER)
+        for label, _, seeds in cases:
+            print(loop_row(label, [loops[(label, s)].result() for s in seeds]))
+        print()
+        print("| mu_p | N | " + " | ".join(f"mu(I = {I:g}) | I_bulk" for I in SIZE_FLOW_I) + " |")
+        print("| --- | --- |" + " --- | --- |" * len(SIZE_FLOW_I))
+        for mu_p, n in sorted({k[:2] for k in flows}, reverse=True):
+            cells = []
+            for I in SIZE_FLOW_I:
+                paths = [flows[(mu_p, n, I, s)].result() for s in FLOW_SEEDS]
+                m, e, _ = mean_sem([summary(p, "mu_wall") for p in paths])
+                ib, _, _ = mean_sem([summary(p, "I_bulk") for p in paths])
+                cells += [fmt(m, e), f"{ib:.3g}"]
+            print(f"| {mu_p:g} | {n} | " + " | ".join(cells) + " |")
+
+
+def noise_study(a):
+    cases = []
+    for v in NOISE_V_OVER_DELTA:
+        forcing = [] if v == 0 else ['forcing.mode="bulk"', f"forcing.V={v * 1e-3:g}"]
+        cases.append((f"V/Delta={v:g}", FRICTIONAL + rate(2e-4) + forcing, NOISE_SEEDS))
+    with cf.ThreadPoolExecutor(a.jobs) as ex:
+        loops = {(label, seed): ex.submit(run, a.gouge, a.out, sets, seed) for label, sets, seeds in cases
+                 for seed in seeds}
+        print(LOOP_HEADER)
+        for label, _, seeds in cases:
+            print(loop_row(label, [loops[(label, s)].result() for s in seeds]))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--gouge", default="build/cli/gouge")
     ap.add_argument("--out", default="runs/hysteresis")
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--study", choices=["table", "size", "noise"], default="table",
+                    help="table: the cases of docs/hysteresis.md's first table; size: the size study; "
+                         "noise: the loop under bulk forcing")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    if a.study == "size":
+        size_study(a)
+        return
+    if a.study == "noise":
+        noise_study(a)
+        return
     jobs = []
     with cf.ThreadPoolExecutor(a.jobs) as ex:
         for label, sets, seeds in LOOPS:
@@ -111,26 +211,11 @@ def main():
                 jobs.append(("loop", label, seed, ex.submit(run, a.gouge, a.out, sets, seed)))
         flow_scene = os.path.join(HERE, "..", "..", "scenes", "default.toml")
         for I in FLOW_I:
-            sets = ["particles.n=128", "contact.delta=1e-3", "contact.mu_p=0.3", f"drive.inertial_number={I}",
-                    "run.strain_transient=0.5", "run.strain_measure=2", "run.sample_every=0.01"]
             for seed in FLOW_SEEDS:
-                jobs.append(("flow", I, seed, ex.submit(run, a.gouge, a.out, sets, seed, flow_scene)))
-    print("| case | seeds | second cycle: mu_start | mu_stop | Delta_mu | no start below mu_max | "
-          "first cycle: mu_start | mu_stop | runaway cycles | per seed, second cycle (mu_start / mu_stop) |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+                jobs.append(("flow", I, seed, ex.submit(run, a.gouge, a.out, flow_sets(128, I), seed, flow_scene)))
+    print(LOOP_HEADER)
     for label, sets, seeds in LOOPS:
-        paths = [j[3].result() for j in jobs if j[0] == "loop" and j[1] == label]
-        st = [summary(p, "mu_start") for p in paths]
-        sp = [summary(p, "mu_stop") for p in paths]
-        dm = [summary(p, "delta_mu") for p in paths]
-        ms, es, ns = mean_sem(st)
-        mp, ep, npp = mean_sem(sp)
-        md, ed, nd = mean_sem(dm)
-        s1, e1, _ = mean_sem([event(p, 0, 0) for p in paths])
-        p1, q1, _ = mean_sem([event(p, 1, 0) for p in paths])
-        per = ", ".join(f"{x:.3f}/{y:.3f}" for x, y in zip(st, sp))
-        print(f"| {label} | {len(paths)} | {fmt(ms, es)} | {fmt(mp, ep)} | {fmt(md, ed)} | {len(paths) - ns} | "
-              f"{fmt(s1, e1)} | {fmt(p1, q1)} | {sum(runaway(p) for p in paths)} | {per} |")
+        print(loop_row(label, [j[3].result() for j in jobs if j[0] == "loop" and j[1] == label]))
     print()
     print("| I (imposed) | mu (walls, ratio of means) | I_bulk |")
     print("| --- | --- | --- |")
