@@ -173,7 +173,8 @@ json report_json(const Report& rep, const ReportOutput& out) {
                {"ci95", c.chi->chi_c_ci ? interval(*c.chi->chi_c_ci) : json(nullptr)}};
     }
     j["calibrations"].push_back(
-        {{"family", c.family}, {"theta_s", c.theta_s}, {"theta_s_measured", c.theta_s_measured}, {"Q", opt(c.Q)},
+        {{"family", c.family}, {"theta_s", c.theta_s}, {"theta_s_measured", c.theta_s_measured},
+         {"law", theory::contact_law_name(c.law)}, {"Q", opt(c.Q)},
          {"C_R", c.C_R ? pref(*c.C_R) : json(nullptr)}, {"C_L", c.C_L ? pref(*c.C_L) : json(nullptr)}, {"C_chi", chi}, {"chi_c", chi_c},
          {"C0", opt(c.C0)}, {"C0_ci95", c.C0 ? interval(c.C0_ci) : json(nullptr)}, {"C0_paper", paper_C0},
          {"log10_C0_over_paper", opt(c.log10_C0_over_paper)}, {"C_chi_from_pdf", pdf}, {"z_C_chi", opt(c.z_C_chi)},

@@ -111,6 +111,7 @@ TEST_CASE("the report calibrates planted closure prefactors and writes them to a
   REQUIRE(j["calibrations"].size() == 1);
   CHECK(j["calibrations"][0]["C0_paper"] == 100.0);
   CHECK(j["calibrations"][0]["params_file"] == c.params_file);
+  CHECK(j["calibrations"][0]["law"] == "linear");  // the family's contact.law
   std::ifstream md(out.path() / "report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::Contains("decades") && Catch::Contains(c.params_file) && Catch::Contains("A_P/(1+θ_s)"));
@@ -122,6 +123,7 @@ TEST_CASE("the report calibrates planted closure prefactors and writes them to a
 // The closure section's fixed sentences (Eq. 8's exponent, the P(x) check, Eq. 7's δf) follow
 // the families' contact.law: the linear text when no family is Hertz, the Hertz one when all
 // are, both named when a sweep has both; the summary line names each family's own check.
+// report.json's calibrations name each family's law.
 TEST_CASE("the report's closure sentences follow each family's contact law", "[validation]") {
   using gouge::theory::ContactLaw;
   auto report_md = [](const std::vector<ContactLaw>& laws) {
@@ -139,6 +141,12 @@ TEST_CASE("the report's closure sentences follow each family's contact law", "[v
     PlotOptions po;
     po.enabled = false;
     write_report(rep, out.path(), po);
+    // report.json's calibrations record each family's law, in the families' order
+    std::ifstream js(out.path() / "report.json");
+    const auto j = nlohmann::json::parse(js);
+    REQUIRE(j["calibrations"].size() == laws.size());
+    for (std::size_t k = 0; k < laws.size(); ++k)
+      CHECK(j["calibrations"][k]["law"] == gouge::theory::contact_law_name(laws[k]));
     std::ifstream md(out.path() / "report.md");
     return std::string((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   };
