@@ -235,6 +235,16 @@ void require_converged(bool converged, const std::string& what, double residual)
 // Prints as the double nearest −1/3, so the CLI default equals the library default exactly.
 constexpr const char* theta_default = "-0.33333333333333331";
 
+// --law: closure, noise, mu and loop (with add_closure_params) and finite-size; a parameter
+// file's provenance law is its default (Grid::resolve).
+void add_law_option(CLI::App* app, Grid& g) {
+  g.law_option_ = app->add_option("--law", g.law,
+                  "contact law of the noise force: linear (delta_f = R^(1/2), Eq. 6) or hertz (delta_f = (5R/4)^(3/5), "
+                  "so chi - chi_c = C_chi/2 R^(3(1+theta_s)/5); docs/theory.md)")
+      ->check(CLI::IsMember({"linear", "hertz"}))
+      ->capture_default_str();
+}
+
 void add_closure_params(CLI::App* app, Grid& g) {
   g.add(app, "--Q", "Q", "1", "quality factor Q = sqrt(m k_n/eta_n^2)");
   g.add(app, "--theta-s", "theta_s", theta_default, "exponent of P(x) ~ x^theta_s, in (-1, 0)");
@@ -242,11 +252,7 @@ void add_closure_params(CLI::App* app, Grid& g) {
   g.add(app, "--C-R", "C_R", "1", "prefactor of Eq. 4, R = C_R Q L^2 s^2");
   g.add(app, "--C-L", "C_L", "1", "prefactor of Eq. 5, L_T = C_L/chi");
   g.add(app, "--C-chi", "C_chi", "1", "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2)");
-  g.law_option_ = app->add_option("--law", g.law,
-                  "contact law of the noise force: linear (delta_f = R^(1/2), Eq. 6) or hertz (delta_f = (5R/4)^(3/5), "
-                  "so chi - chi_c = C_chi/2 R^(3(1+theta_s)/5); docs/theory.md)")
-      ->check(CLI::IsMember({"linear", "hertz"}))
-      ->capture_default_str();
+  add_law_option(app, g);
 }
 
 th::ClosureParams closure_params(const Grid& g) {
@@ -319,7 +325,8 @@ void register_closure(CLI::App* theory) {
 
 // ---- finite-size ---------------------------------------------------------------------
 void register_finite_size(CLI::App* theory) {
-  auto* app = theory->add_subcommand("finite-size", "Eq. A.2: chi^2 (chi - chi_c)^(2/(1+theta_s)) = C Q s^2");
+  auto* app = theory->add_subcommand("finite-size", "Eq. A.2: chi^2 (chi - chi_c)^(2/(1+theta_s)) = C Q s^2 "
+                                                    "(--law hertz: exponent 5/(3(1+theta_s)))");
   auto g = std::make_shared<Grid>();
   auto o = std::make_shared<OutputArgs>();
   auto s = std::make_shared<SolverArgs>();
@@ -329,6 +336,7 @@ void register_finite_size(CLI::App* theory) {
   g->add(app, "--theta-s", "theta_s", theta_default, "exponent theta_s in (-1, 0)");
   g->add(app, "--chi-c", "chi_c", "0.01", "plateau chi(I -> 0), [0, 1)");
   g->add(app, "--C", "C", "1", "prefactor of Eq. A.2");
+  add_law_option(app, *g);
   add_solver(app, *s);
   g->add_params_option(app);
   add_output(app, *o);
@@ -337,7 +345,8 @@ void register_finite_size(CLI::App* theory) {
       g->resolve();
       th::io::Table t("finite_size", {"I", "Delta", "s", "chi", "chi_above_1", "Q", "theta_s", "chi_c", "C", "iterations", "residual"});
       g->for_each([&] {
-        const th::FiniteSizeParams p{(*g)["Delta"], (*g)["Q"], (*g)["theta_s"], (*g)["chi_c"], (*g)["C"]};
+        const th::FiniteSizeParams p{(*g)["Delta"], (*g)["Q"], (*g)["theta_s"], (*g)["chi_c"], (*g)["C"],
+                                     th::parse_contact_law("--law", g->law.c_str())};
         const th::FiniteSizeSolution r = th::solve_finite_size((*g)["I"], p, s->options());
         require_converged(r.converged, fmt::format("finite-size at I={:g}", (*g)["I"]), r.residual);
         t.add_row({(*g)["I"], p.Delta, r.s, r.chi, r.chi > 1.0 ? 1.0 : 0.0, p.Q, p.theta_s, p.chi_c, p.C, static_cast<double>(r.iterations),

@@ -371,16 +371,17 @@ const Spec& finite_size_spec() {
 using FS = th::FiniteSizeSolution;
 
 py::dict finite_size(const py::args& args, const py::kwargs& kwargs) {
-  const Arguments a = parse("finite_size", finite_size_spec(), solver_options(), args, kwargs);
+  const Arguments a = parse("finite_size", finite_size_spec(), solver_options() + Options{law_option()}, args, kwargs);
   const th::SolverOptions o = a.solver();
+  const th::ContactLaw law = th::parse_contact_law("law", a.text("law").c_str());
   static const std::vector<Column<FS>> cols{
       {"s", [](const FS& r) { return r.s; }},
       {"chi", [](const FS& r) { return r.chi; }},
       {"chi_above_1", [](const FS& r) { return flag(r.chi > 1.0); }, Kind::boolean},
       {"residual", [](const FS& r) { return r.residual; }},
       {"iterations", [](const FS& r) { return double(r.iterations); }, Kind::integer}};
-  return Broadcast(a.inputs).map(a.select(cols), [&o](const double* in) {
-    const th::FiniteSizeParams p{in[1], in[2], in[3], in[4], in[5]};
+  return Broadcast(a.inputs).map(a.select(cols), [&o, law](const double* in) {
+    const th::FiniteSizeParams p{in[1], in[2], in[3], in[4], in[5], law};
     const FS r = th::solve_finite_size(in[0], p, o);
     require_converged(r.converged, [&] { return fmt::format("finite-size at I={:g}", in[0]); }, r.residual);
     return r;
@@ -825,11 +826,12 @@ using EP = th::Exponents;
 
 py::dict exponents(const py::args& args, const py::kwargs& kwargs) {
   static const Spec spec{{"theta_s", -1.0 / 3.0, "exponent of P(x) ~ x^theta_s, in (-1, 0)"}};
-  const Arguments a = parse("exponents", spec, {}, args, kwargs);
+  const Arguments a = parse("exponents", spec, {law_option()}, args, kwargs);
+  const th::ContactLaw law = th::parse_contact_law("law", a.text("law").c_str());
   static const std::vector<Column<EP>> cols{{"alpha", [](const EP& e) { return e.alpha; }},
                                             {"gamma", [](const EP& e) { return e.gamma; }},
                                             {"beta", [](const EP& e) { return e.beta; }}};
-  return Broadcast(a.inputs).map(a.select(cols), [](const double* in) { return th::exponents(in[0]); });
+  return Broadcast(a.inputs).map(a.select(cols), [law](const double* in) { return th::exponents(in[0], law); });
 }
 
 const Spec& chi_fit_form_spec() {
@@ -938,8 +940,9 @@ void bind_theory(py::module_& outer) {
             .c_str());
   m.def("finite_size", &finite_size,
         doc("chi from the finite-size equation (SI, Eq. A.2): chi^2 (chi - chi_c)^(2/(1+theta_s)) = C Q s^2,\n"
-            "s = I/Delta^(1/4). As `gouge theory finite-size`. Dimensionless.",
-            finite_size_spec(), solver, "dict of arrays: s, chi, chi_above_1, residual, iterations")
+            "s = I/Delta^(1/4) (law='hertz': exponent 5/(3(1+theta_s))). As `gouge theory finite-size`.\n"
+            "Dimensionless.",
+            finite_size_spec(), solver + Options{law_option()}, "dict of arrays: s, chi, chi_above_1, residual, iterations")
             .c_str());
   m.def("noise", &noise,
         doc("The closure with external noise (Eq. 13): R_tot = R + R_ext, R_ext = C_ext V^2/Delta^2, chi from\n"
@@ -1019,8 +1022,10 @@ void bind_theory(py::module_& outer) {
   m.def("exponents", &exponents,
         doc("The predicted exponents of Eqs. 9-12 as functions of theta_s: chi ~ s^alpha, L_T ~ s^-alpha,\n"
             "R ~ s^gamma, delta_f ~ s^beta; alpha = (1+theta_s)/(2+theta_s), gamma = 2/(2+theta_s),\n"
-            "beta = 1/(2+theta_s).",
-            {{"theta_s", -1.0 / 3.0, "exponent of P(x) ~ x^theta_s, in (-1, 0)"}}, {},
+            "beta = 1/(2+theta_s). With law='hertz' (delta_f = (5R/4)^(3/5)): nu = 3(1+theta_s)/5,\n"
+            "alpha = 2nu/(1+2nu), gamma = 2/(1+2nu), beta = (6/5)/(1+2nu) (docs/theory.md, \"Hertzian\n"
+            "contacts\").",
+            {{"theta_s", -1.0 / 3.0, "exponent of P(x) ~ x^theta_s, in (-1, 0)"}}, {law_option()},
             "dict of arrays: alpha, gamma, beta")
             .c_str());
   m.def("chi_fit_form", &chi_fit_form,

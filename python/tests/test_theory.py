@@ -227,6 +227,10 @@ def test_hertz_law_matches_cli():
         py = gouge.theory.mu(cli["I"], chi=model, law="hertz", **kw)
         assert_columns(py, cli, ["chi", "mu"])
         assert np.all(py["chi"] != gouge.theory.mu(cli["I"], chi=model, **kw)["chi"]), model
+    cli = cli_table("finite-size", "--I", I, "--law", "hertz")
+    py = gouge.theory.finite_size(cli["I"], law="hertz")
+    assert_columns(py, cli, ["s", "chi"])
+    assert np.all(py["chi"] != gouge.theory.finite_size(cli["I"])["chi"])
     cli = cli_table("mu", "--summary", "--law", "hertz")
     assert_columns(gouge.theory.flow_curve(law="hertz"), cli, ["mu_static", "mu_star", "I_star"])
     cli = cli_table("loop", "--summary", "--rate", "1e-3", "--law", "hertz")
@@ -245,13 +249,22 @@ def test_law_from_a_hertz_parameter_file(tmp_path):
     np.testing.assert_array_equal(gouge.theory.closure(cli["I"], params=p, law="linear")["chi"],
                                   gouge.theory.closure(cli["I"], C_R=3.2)["chi"])
     gouge.theory.mu(1e-3, chi="fit", params=p)  # the file's law is not typed: Eq. A.1 leaves it unused
+    cli = cli_table("finite-size", "--I", "1e-5:1e-1:5log", "--params", p)
+    py = gouge.theory.finite_size(cli["I"], params=p)
+    assert_columns(py, cli, ["chi"])
+    np.testing.assert_array_equal(py["chi"], gouge.theory.finite_size(cli["I"], law="hertz")["chi"])
+    np.testing.assert_allclose(gouge.theory.exponents(params=p)["alpha"], 4 / 9, rtol=1e-15)  # the file's law
 
 
 def test_bad_law_values_are_errors():
-    for fn in (gouge.theory.closure, gouge.theory.noise, gouge.theory.yield_threshold, gouge.theory.mu):
+    for fn in (gouge.theory.closure, gouge.theory.finite_size, gouge.theory.noise, gouge.theory.yield_threshold,
+               gouge.theory.mu):
         with pytest.raises(ValueError, match="law = hooke is out of range: allowed linear or hertz") as e:
             fn(1e-3, law="hooke")
         assert isinstance(e.value, gouge.ConfigError) and e.value.key == "law"
+    with pytest.raises(ValueError, match="law = hooke is out of range: allowed linear or hertz") as e:
+        gouge.theory.exponents(-1 / 3, law="hooke")
+    assert isinstance(e.value, gouge.ConfigError) and e.value.key == "law"
     with pytest.raises(gouge.ConfigError) as e:
         gouge.theory.closure(1e-3, law=None)
     assert e.value.key == "law"
@@ -291,6 +304,9 @@ def test_closed_forms():
     e = gouge.theory.exponents(np.array([-1 / 3, -0.5]))
     np.testing.assert_allclose(e["alpha"], [2 / 5, 1 / 3], rtol=1e-15)  # (1+θ)/(2+θ), exact up to rounding
     np.testing.assert_allclose(e["beta"], [3 / 5, 2 / 3], rtol=1e-15)
+    np.testing.assert_array_equal(gouge.theory.exponents([-1 / 3, -0.5], law="linear")["alpha"], e["alpha"])
+    h = gouge.theory.exponents(-1 / 3, law="hertz")  # nu = 3(1+theta_s)/5 = 2/5 (docs/theory.md)
+    np.testing.assert_allclose([h["alpha"], h["gamma"], h["beta"]], [4 / 9, 10 / 9, 2 / 3], rtol=1e-15)
     s = np.logspace(-3, 3, 7)
     chi = gouge.theory.chi_fit_form(s, a1=1e-4, a2=0.5, a3=0.4, a4=2)["chi"]
     np.testing.assert_allclose(chi, np.sqrt(1e-4 + 0.5 * s**0.8) / (1 + 2 * s**0.4), rtol=1e-13)

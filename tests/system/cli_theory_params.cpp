@@ -11,6 +11,7 @@
 #include "cli_run.hpp"
 #include "gouge/support/h5.hpp"
 #include "gouge/theory/closure.hpp"
+#include "gouge/theory/finite_size.hpp"
 #include "gouge/theory/io/params_file.hpp"
 #include "temp_path.hpp"
 
@@ -151,5 +152,53 @@ TEST_CASE("theory CLI: --law with --chi fit is refused, naming --law and the mod
   const Run r = run("theory mu --I 1e-3 --chi fit --params " + path.string());
   REQUIRE(r.status == 0);
   CHECK(cell(r.out, "a3") == 0.45);
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("theory CLI: finite-size takes --law, and a parameter file's law, as the other subcommands", "[system]") {
+  namespace th = gouge::theory;
+  th::FiniteSizeParams p;
+  p.chi_c = 0.01;  // the subcommand's default
+  const Run lin = run("theory finite-size --I 1e-3");
+  const Run hz = run("theory finite-size --I 1e-3 --law hertz");
+  REQUIRE(lin.status == 0);
+  REQUIRE(hz.status == 0);
+  CHECK_THAT(cell(lin.out, "chi"), Catch::Matchers::WithinRel(th::solve_finite_size(1e-3, p).chi, 1e-14));
+  p.law = th::ContactLaw::hertz;
+  const double chi_hertz = th::solve_finite_size(1e-3, p).chi;
+  CHECK_THAT(cell(hz.out, "chi"), Catch::Matchers::WithinRel(chi_hertz, 1e-14));
+  CHECK(cell(hz.out, "chi") != cell(lin.out, "chi"));
+  CHECK(run("theory finite-size --I 1e-3 --law linear").out == lin.out);
+  const Run bad = run("theory finite-size --I 1e-3 --law hooke");
+  CHECK(bad.status != 0);  // CLI11's check, as closure --law hooke
+  CHECK_THAT(bad.out, Catch::Contains("--law"));
+
+  // A Hertz family's parameter file: its law is used unless --law is given; the HDF5 output
+  // says law = hertz, as closure's does.
+  namespace tio = gouge::theory::io;
+  tio::ParamsFile f;
+  f.set("C", {2.0});
+  f.provenance["law"] = "hertz";
+  const auto path = std::filesystem::temp_directory_path() / "gouge_cli_params_hertz_fs.toml";
+  tio::write_params_file(path, f);
+  p.C = 2.0;
+  const Run fr = run("theory finite-size --I 1e-3 --params " + path.string());
+  REQUIRE(fr.status == 0);
+  CHECK(cell(fr.out, "C") == 2.0);
+  CHECK_THAT(cell(fr.out, "chi"), Catch::Matchers::WithinRel(th::solve_finite_size(1e-3, p).chi, 1e-14));
+  const Run fl = run("theory finite-size --I 1e-3 --law linear --params " + path.string());
+  REQUIRE(fl.status == 0);
+  p.law = th::ContactLaw::linear;
+  CHECK_THAT(cell(fl.out, "chi"), Catch::Matchers::WithinRel(th::solve_finite_size(1e-3, p).chi, 1e-14));
+  const auto out = gouge::testing::temp_path("gouge_cli_law_fs.h5");
+  std::filesystem::remove(out);
+  REQUIRE(run("theory finite-size --I 1e-3 --params " + path.string() + " --out " + out.string()).status == 0);
+  {
+    H5::H5File h(out.string(), H5F_ACC_RDONLY);
+    H5::Group root = h.openGroup("/");
+    CHECK(gouge::h5::get_attr_string(root, "law") == "hertz");
+    CHECK(gouge::h5::get_attr_string(root, "params.provenance.law") == "hertz");
+  }
+  std::filesystem::remove(out);
   std::filesystem::remove(path);
 }
