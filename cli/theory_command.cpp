@@ -251,7 +251,8 @@ void add_closure_params(CLI::App* app, Grid& g) {
   g.add(app, "--chi-c", "chi_c", "0", "sliding fraction at rest without noise (finite N), [0, 1)");
   g.add(app, "--C-R", "C_R", "1", "prefactor of Eq. 4, R = C_R Q L^2 s^2");
   g.add(app, "--C-L", "C_L", "1", "prefactor of Eq. 5, L_T = C_L/chi");
-  g.add(app, "--C-chi", "C_chi", "1", "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2)");
+  g.add(app, "--C-chi", "C_chi", "1",
+        "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2) (--law hertz: R^(3(1+theta_s)/5))");
   add_law_option(app, g);
 }
 

@@ -619,7 +619,7 @@ Report analyze_sweep(const SweepTable& table, const AnalysisOptions& o) {
           try {
             auto df = [law](double R) { return law == theory::ContactLaw::linear ? std::sqrt(R) : std::exp(theory::ln_noise_force(std::log(R), law)); };
             e.chi_eq7_measured_R = e.chi_c + theory::eq7_sliding_excess(P, df(R.value));
-            // the prediction's own 1σ from R's (δf = R^{1/2}), by central differences
+            // the prediction's own 1σ from R's (through df, either law), by central differences
             double sp = 0;
             if (std::isfinite(R.error) && R.error > 0 && R.error < R.value) {
               const double hi = theory::eq7_sliding_excess(P, df(R.value + R.error));

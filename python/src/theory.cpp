@@ -84,7 +84,8 @@ Spec closure_spec(double chi_c_default = closure_defaults.chi_c) {
           {"chi_c", chi_c_default, "sliding fraction at rest without noise (finite N), [0, 1)"},
           {"C_R", c.C_R, "prefactor of Eq. 4, R = C_R Q L^2 s^2, > 0"},
           {"C_L", c.C_L, "prefactor of Eq. 5, L_T = C_L/chi, > 0"},
-          {"C_chi", c.C_chi, "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2), > 0"}};
+          {"C_chi", c.C_chi, "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2) (law='hertz':\n"
+          "        R^(3(1+theta_s)/5)), > 0"}};
 }
 
 // Options hold Python objects: built per call, never static (a static py::object would be

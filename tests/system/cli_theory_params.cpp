@@ -202,3 +202,12 @@ TEST_CASE("theory CLI: finite-size takes --law, and a parameter file's law, as t
   std::filesystem::remove(out);
   std::filesystem::remove(path);
 }
+
+TEST_CASE("theory CLI: --C-chi's help names Eq. 8's exponent for both laws", "[system]") {
+  for (const char* sub : {"closure", "noise", "mu", "loop"}) {
+    INFO(sub);
+    const Run r = run(std::string("theory ") + sub + " --help");
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("chi - chi_c = C_chi/2 R^((1+theta_s)/2) (--law hertz: R^(3(1+theta_s)/5))"));
+  }
+}

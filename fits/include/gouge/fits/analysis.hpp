@@ -107,14 +107,14 @@ struct ClosureCalibrationRow {
 };
 
 // χ of one run beside Eq. 7 on its own measured P(x) (theory/tabulated_pdf.hpp): at its
-// measured R (δf = R^{1/2}, Eq. 6), and from the closure solved with the P(x) and the family's
-// calibrated C_R, C_L at the run's I, Δ, Q.
+// measured R (δf = R^{1/2}, Eq. 6, or (5R/4)^{3/5} in a Hertz family), and from the closure
+// solved with the P(x) and the family's calibrated C_R, C_L at the run's I, Δ, Q.
 struct Eq7Row {
   std::string family, file;
   double I = 0, s = 0;
   Measured chi;
   double chi_c = 0;                          // the family's calibrated χ_c (0 if none)
-  std::optional<double> chi_eq7_measured_R;  // χ_c + ½∫₀^{R^{1/2}} P, R the run's measured R
+  std::optional<double> chi_eq7_measured_R;  // χ_c + ½∫₀^{δf} P, δf(R) as above, R the run's measured R
   double eq7_error = 0;                      // its 1σ from R's error
   std::optional<double> chi_closure, R_closure;  // closure (Eqs. 4, 5, 6, 7) with the P(x)
   std::optional<double> z_eq7;               // (Eq. 7 − χ)/sqrt(σ_χ² + eq7_error²)
