@@ -57,8 +57,8 @@ FLOW_SEEDS = [1, 2]
 # --study size: (N, seeds) for the loops at mu_p = 0.3, and for mu_p = 0; the flowing mu(I) per N
 SIZE_FRICTIONAL = FRICTIONAL + rate(2e-4)
 SIZE_FRICTIONLESS = FRICTIONLESS + rate(2e-4)
-SIZES = [(128, [1, 2, 3, 4]), (512, [1, 2, 3, 4]), (2048, [1, 2, 3])]
-SIZES_FRICTIONLESS = [(128, [1, 2, 3, 4]), (512, [1, 2]), (2048, [1, 2])]
+SIZES = [(128, [1, 2, 3, 4]), (512, [1, 2, 3, 4]), (2048, [1, 2, 3, 4])]
+SIZES_FRICTIONLESS = [(128, [1, 2, 3, 4]), (512, [1, 2, 3, 4]), (2048, [1, 2, 3, 4])]
 SIZE_FLOW_I = [1e-3, 3e-3]
 # --study noise: V/Delta of the bulk forcing on the loop of the first table (Delta = 1e-3)
 NOISE_V_OVER_DELTA = [0.0, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
