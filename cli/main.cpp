@@ -20,7 +20,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other command-line error (CLI11's own codes: 105 for a
+    // value outside an option's choices, 106 for a missing option, ...) exits 2, as bad input
+    // does everywhere else (docs/theory.md, docs/fits.md, docs/scene.md).
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const gouge::cli::ExitStatus& e) {
     return e.status;
   } catch (const gouge::ConfigError& e) {

@@ -170,8 +170,13 @@ TEST_CASE("theory CLI: finite-size takes --law, and a parameter file's law, as t
   CHECK(cell(hz.out, "chi") != cell(lin.out, "chi"));
   CHECK(run("theory finite-size --I 1e-3 --law linear").out == lin.out);
   const Run bad = run("theory finite-size --I 1e-3 --law hooke");
-  CHECK(bad.status != 0);  // CLI11's check, as closure --law hooke
+  CHECK(bad.status == 2);  // CLI11's check of the choices, mapped to the status of bad input
   CHECK_THAT(bad.out, Catch::Contains("--law"));
+  for (const char* cmd : {"theory closure --law hooke", "theory mu --chi bogus", "theory closure --no-such-flag"}) {
+    INFO(cmd);
+    CHECK(run(cmd).status == 2);
+  }
+  CHECK(run("theory closure --help").status == 0);
 
   // A Hertz family's parameter file: its law is used unless --law is given; the HDF5 output
   // says law = hertz, as closure's does.
