@@ -51,7 +51,8 @@ const std::vector<ParamKey>& param_keys() {
   static const std::vector<ParamKey> keys{
       key("C_R", 0, inf, true, true, "prefactor of Eq. 4, R = C_R Q L^2 s^2"),
       key("C_L", 0, inf, true, true, "prefactor of Eq. 5, L_T = C_L/chi"),
-      key("C_chi", 0, inf, true, true, "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2)"),
+      key("C_chi", 0, inf, true, true,
+          "prefactor of Eq. 8, chi - chi_c = C_chi/2 R^((1+theta_s)/2) (law = hertz: R^(3(1+theta_s)/5))"),
       key("C", 0, inf, true, true, "prefactor of Eq. A.2, chi^2 (chi - chi_c)^(2/(1+theta_s)) = C Q s^2"),
       key("C_ext", 0, inf, true, true, "R_ext = C_ext V^2/Delta^2 (external noise, Eq. 13)"),
       key("C0", 0, inf, true, true,
