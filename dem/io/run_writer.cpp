@@ -61,14 +61,14 @@ void write_run(const std::string& path, const Scene& scene, const RunOutput& out
     if (i.forced) {
       h5::set_attr(info, "forcing_amplitude", i.forcing_amplitude);
       h5::set_attr(info, "forcing_correlation_time", i.forcing_correlation_time);
-      h5::set_attr(info, "forcing_energy_per_grain", i.forcing_energy_per_grain);
-      h5::set_attr(info, "forcing_V", i.forcing_V);
     }
     if (i.vibrated) {
       h5::set_attr(info, "forcing_wall_amplitude", i.wall_amplitude);
       h5::set_attr(info, "forcing_wall_omega", i.wall_omega);
       h5::set_attr(info, "forcing_wall_omega_tc", i.wall_omega_tc);
       h5::set_attr(info, "forcing_wall_velocity", i.wall_velocity_amplitude);
+    }
+    if (i.forced || i.vibrated) {  // either forcing's nominal energy per grain and its 𝒱
       h5::set_attr(info, "forcing_energy_per_grain", i.forcing_energy_per_grain);
       h5::set_attr(info, "forcing_V", i.forcing_V);
     }

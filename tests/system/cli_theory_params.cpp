@@ -50,6 +50,17 @@ std::filesystem::path write_file(const std::string& name) {
   return path;
 }
 
+// A Hertz family's parameter file (its provenance says law = "hertz") with one key set.
+std::filesystem::path write_hertz_file(const std::string& name, const std::string& key, double value) {
+  namespace tio = gouge::theory::io;
+  tio::ParamsFile f;
+  f.set(key, {value});
+  f.provenance["law"] = "hertz";
+  const auto path = std::filesystem::temp_directory_path() / name;
+  tio::write_params_file(path, f);
+  return path;
+}
+
 }  // namespace
 
 TEST_CASE("theory CLI: --params supplies values, flags override them", "[system]") {
@@ -143,12 +154,7 @@ TEST_CASE("theory CLI: --law with --chi fit is refused, naming --law and the mod
   }
   // A Hertz family's parameter file says law = "hertz" in its provenance: --chi fit reads its
   // a1..a4 and leaves the law unused, as it leaves any other key of the file it does not take.
-  namespace tio = gouge::theory::io;
-  tio::ParamsFile f;
-  f.set("a3", {0.45});
-  f.provenance["law"] = "hertz";
-  const auto path = std::filesystem::temp_directory_path() / "gouge_cli_params_hertz_fit.toml";
-  tio::write_params_file(path, f);
+  const auto path = write_hertz_file("gouge_cli_params_hertz_fit.toml", "a3", 0.45);
   const Run r = run("theory mu --I 1e-3 --chi fit --params " + path.string());
   REQUIRE(r.status == 0);
   CHECK(cell(r.out, "a3") == 0.45);
@@ -180,12 +186,7 @@ TEST_CASE("theory CLI: finite-size takes --law, and a parameter file's law, as t
 
   // A Hertz family's parameter file: its law is used unless --law is given; the HDF5 output
   // says law = hertz, as closure's does.
-  namespace tio = gouge::theory::io;
-  tio::ParamsFile f;
-  f.set("C", {2.0});
-  f.provenance["law"] = "hertz";
-  const auto path = std::filesystem::temp_directory_path() / "gouge_cli_params_hertz_fs.toml";
-  tio::write_params_file(path, f);
+  const auto path = write_hertz_file("gouge_cli_params_hertz_fs.toml", "C", 2.0);
   p.C = 2.0;
   const Run fr = run("theory finite-size --I 1e-3 --params " + path.string());
   REQUIRE(fr.status == 0);

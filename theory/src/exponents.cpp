@@ -18,16 +18,14 @@ ContactLaw parse_contact_law(const char* key, const char* text) {
 
 double noise_force_exponent(ContactLaw law) { return law == ContactLaw::hertz ? 0.6 : 0.5; }
 
-double sliding_exponent(double theta_s, ContactLaw law) {
-  return law == ContactLaw::hertz ? 0.6 * (1.0 + theta_s) : 0.5 * (1.0 + theta_s);
-}
+double sliding_exponent(double theta_s, ContactLaw law) { return noise_force_exponent(law) * (1.0 + theta_s); }
 
 double closure_degree(double theta_s, ContactLaw law) {
   return law == ContactLaw::hertz ? 1.0 + 2.0 * sliding_exponent(theta_s, law) : 2.0 + theta_s;
 }
 
 double ln_noise_force(double ln_R, ContactLaw law) {
-  return law == ContactLaw::hertz ? 0.6 * (ln_R + std::log(1.25)) : 0.5 * ln_R;
+  return noise_force_exponent(law) * (law == ContactLaw::hertz ? ln_R + std::log(1.25) : ln_R);
 }
 
 Exponents exponents(double theta_s, ContactLaw law) {

@@ -53,12 +53,13 @@ struct BulkForcing {
     const double v_e = V / std::sqrt(m_mean * delta);
     return m_mean * v_e / tau;
   }
-  // E_e = ½ m̄ (F0 τ_f/m̄)² [p D̄²] and 𝒱 = sqrt(E_e/(½ k_n D̄²)) of this forcing.
+  // v_e = F0 τ_f/m̄ [sqrt(p/ρ)], E_e = ½ m̄ v_e² [p D̄²] and 𝒱 = sqrt(E_e/(½ k_n D̄²)) = v_e sqrt(m̄ Δ).
+  double velocity_scale(double m_mean) const { return amplitude * correlation_time / m_mean; }
   double energy_per_grain(double m_mean) const {
-    const double v_e = amplitude * correlation_time / m_mean;
+    const double v_e = velocity_scale(m_mean);
     return 0.5 * m_mean * v_e * v_e;
   }
-  double V(double m_mean, double delta) const { return amplitude * correlation_time / m_mean * std::sqrt(m_mean * delta); }
+  double V(double m_mean, double delta) const { return velocity_scale(m_mean) * std::sqrt(m_mean * delta); }
 
   // Switch on: stationary draws F0 N(0,1) for every free disk, mean removed.
   void start(RunState& s) {
